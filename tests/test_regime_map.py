@@ -189,25 +189,46 @@ def test_a_chunk_lost_for_good_is_isolated_and_resumed(cluster, reference, tmp_p
     assert_same_maps(done, reference, FIELDS + FLOQUET)
 
 
+# The Ctrl-C tests time the uninterrupted map in the same run (it is also the reference the resumed
+# map must equal), send SIGINT at 5 % of it and require the interrupted run to end within a further
+# 20 %: a map that ignored Ctrl-C would need the remaining 95 %, on any machine. The interrupt is
+# polled inside each point's integration, so the latency is one step, not one chunk.
+CTRL_C_TRANSIENT = 5000   # about 3-6 s here for the 96 points
+CTRL_C_AT = 0.05
+CTRL_C_WITHIN = 0.2
+
+
+def _timed(run):
+    start = time.monotonic()
+    out = run()
+    return time.monotonic() - start, out
+
+
+def _interrupted(run, full, store):
+    timer = threading.Timer(CTRL_C_AT * full, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    start = time.monotonic()
+    try:
+        with pytest.raises(KeyboardInterrupt, match="resume=True"):
+            run()
+    finally:
+        timer.cancel()
+    return time.monotonic() - start, _done_chunks(store)
+
+
 @needs_zarr
 def test_ctrl_c_stops_a_distributed_run_and_leaves_a_resumable_store(cluster, tmp_path):
     _, client = cluster
     store = tmp_path / "interrupted.zarr"
     args = (BASE, ("Omega", KILL_GRID["x"]), ("Pm", KILL_GRID["y"]))
-    # Enough work (transient) that an idle machine cannot finish the map before the interrupt.
-    kw = dict(KILL_KW, transient=20000, store=store, progress=False)
-    timer = threading.Timer(0.8, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt, match="resume=True"):
-            regime_map(*args, client=client, **kw)
-    finally:
-        timer.cancel()
-    partial = _done_chunks(store)
+    kw = dict(KILL_KW, transient=CTRL_C_TRANSIENT, store=store, progress=False)
+    full, reference = _timed(lambda: regime_map(*args, client=client, **dict(kw, store=None)))
+    elapsed, partial = _interrupted(lambda: regime_map(*args, client=client, **kw), full, store)
+    assert elapsed < CTRL_C_AT * full + CTRL_C_WITHIN * full, (elapsed, full)
     assert partial < 8
     r = regime_map(*args, resume=True, client=client, **kw)
     assert r.settings["computed_chunks"] == 8 - partial and r.done.all()
-    assert_same_maps(r, regime_map(*args, client=client, **dict(kw, store=None)))
+    assert_same_maps(r, reference)
 
 
 def _rows(r, rows):
@@ -294,19 +315,14 @@ def test_sigkill_mid_run_then_resume_recomputes_only_the_missing_chunks(tmp_path
 def test_ctrl_c_stops_cleanly_and_leaves_a_resumable_store(tmp_path):
     store = tmp_path / "interrupted.zarr"
     args = (BASE, ("Omega", KILL_GRID["x"]), ("Pm", KILL_GRID["y"]))
-    kw = dict(KILL_KW, transient=20000, store=store, progress=False, threads=2)
-    timer = threading.Timer(0.6, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt, match="resume=True"):
-            regime_map(*args, **kw)
-    finally:
-        timer.cancel()
-    partial = _done_chunks(store)
+    kw = dict(KILL_KW, transient=CTRL_C_TRANSIENT, store=store, progress=False, threads=2)
+    full, reference = _timed(lambda: regime_map(*args, **dict(kw, store=None)))
+    elapsed, partial = _interrupted(lambda: regime_map(*args, **kw), full, store)
+    assert elapsed < CTRL_C_AT * full + CTRL_C_WITHIN * full, (elapsed, full)
     assert partial < 8
     r = regime_map(*args, resume=True, **kw)
     assert r.settings["computed_chunks"] == 8 - partial and r.done.all()
-    assert_same_maps(r, regime_map(*args, **dict(kw, store=None)))
+    assert_same_maps(r, reference)
 
 
 @needs_zarr
