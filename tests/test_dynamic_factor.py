@@ -137,14 +137,30 @@ def test_growth_detection():
 
     t = np.linspace(0.0, 100.0, 6400)
     eq = np.array([1.5, 0.0])
-    # exp(t/50) cos: the amplitude grows by e^2 over the record.
-    growing = SimpleNamespace(y=np.column_stack([1.5 + 0.1 * np.exp(t / 50) * np.cos(7 * t), 0 * t]))
-    assert _growth(growing, eq, 100) == pytest.approx(np.exp(2 * 7 / 8), rel=0.05)
-    steady = SimpleNamespace(y=np.column_stack([1.5 + 0.1 * np.cos(7 * t), 0 * t]))
-    assert _growth(steady, eq, 100) == 1.0
+
+    def record(amplitude):
+        return SimpleNamespace(y=np.column_stack([1.5 + amplitude * np.cos(7 * t), 0 * t]))
+
+    # exp(t/50) cos: the amplitude grows by e^(2 7/8) from the first eighth's peak to the last's,
+    # and does not level off.
+    grown, projected = _growth(record(0.1 * np.exp(t / 50)), eq, 100)
+    assert grown == pytest.approx(np.exp(2 * 7 / 8), rel=0.05) and projected == np.inf
+    # A slow linear run-away (the paper preset's up-sweep near 2490 rpm grew like this): 3 % over the
+    # record, under the default tolerance (1.05) on the rise seen. Its increments do not shrink
+    # (they scatter with where the cosine's peaks fall in each eighth), so the projection is far
+    # above the tolerance: 1.34 measured, infinite for exact peaks.
+    grown, projected = _growth(record(1.0 + 3e-4 * t), eq, 100)
+    assert grown == pytest.approx(1 + 3e-4 * 87.5, rel=1e-3) and projected > 1.2
+    # Settling as 1 - 0.02 exp(-t/40): its limit is 1, so the projection is the limit over the
+    # first eighth's peak (within the error of sampling the peaks).
+    a = 1.0 - 0.02 * np.exp(-t / 40)
+    grown, projected = _growth(record(a), eq, 100)
+    first = a[: t.size // 8].max()
+    assert 1.0 < grown < projected and projected == pytest.approx(1.0 / first, rel=2e-3)
+    assert _growth(record(0.1 + 0 * t), eq, 100) == (1.0, 1.0)
     rng = np.random.default_rng(1)
     chaotic = SimpleNamespace(y=np.column_stack([1.5 + rng.standard_normal(t.size), 0 * t]))
-    assert _growth(chaotic, eq, 100) == 1.0
+    assert _growth(chaotic, eq, 100) == (1.0, 1.0)
 
 
 def test_paper_speeds_without_steady_response_are_flagged(paper_kv):

@@ -255,20 +255,29 @@ def _impact_velocity(result, model):
 
 
 def _growth(result, eq, periods, blocks=8):
-    """Ratio of the peak |w3 - static w3| over the last of ``blocks`` equal parts of the recorded
-    periods to that over the first, when it rises from every part to the next (1 otherwise).
+    """How far the peak |w3 - static w3| has risen over the recorded periods, and how far it would
+    rise in all: ``(grown, projected)``, both ratios to the peak over the first of ``blocks`` equal
+    parts of the record; ``(1, 1)`` unless the peak rises from every part to the next.
 
-    A response still growing (a parametric instability, a slow transient) rises through every
-    part; the block peaks of a bounded chaotic response rise through all 8 by chance with
-    probability about 1/8! = 2.5e-5."""
+    A response still growing (a parametric instability, a slow run-away) rises through every part;
+    the block peaks of a bounded chaotic response rise through all 8 by chance with probability
+    about 1/8! = 2.5e-5. A response still settling rises too, by increments that shrink: the
+    projection adds the geometric series of the increments (their ratio per part measured from the
+    first and last three), and is infinite when they do not shrink. The projection, not the rise seen
+    so far, decides: a run-away can rise by only a few per cent over a short record."""
     if periods < blocks:
-        return 1.0
+        return 1.0, 1.0
     dim = result.y.shape[1]
     dev = np.abs(result.y[:, dim - 2] - eq[dim - 2])
     q = np.array([blk.max() for blk in np.array_split(dev, blocks)])
-    if q[0] > 0 and np.all(np.diff(q) > 0):
-        return float(q[-1] / q[0])
-    return 1.0
+    d = np.diff(q)
+    if not (q[0] > 0 and np.all(d > 0)):
+        return 1.0, 1.0
+    grown = float(q[-1] / q[0])
+    ratio = (d[-3:].sum() / d[:3].sum()) ** (1.0 / (blocks - 4))
+    if ratio >= 1.0:
+        return grown, math.inf
+    return grown, float((q[-1] + d[-1] * ratio / (1.0 - ratio)) / q[0])
 
 
 def dynamic_factor(system, rpm, *, pair=None, start="up", y0=None, transient=300, periods=50,
@@ -300,8 +309,10 @@ def dynamic_factor(system, rpm, *, pair=None, start="up", y0=None, transient=300
         As :func:`gearcore.simulate` (default "dop853").
     growth_tol : float
         A speed whose peak deflection rises from each eighth of the recorded periods to the next,
-        by more than this factor in all, gets status "growing" (no steady response yet) and NaN
-        results; the continuation restarts from the static state after it. Needs periods >= 8.
+        and would rise by more than this factor in all (the increments extrapolated as a geometric
+        series: infinite when they do not shrink), gets status "growing" (no steady response yet)
+        and NaN results; the continuation restarts from the static state after it. Needs
+        periods >= 8.
     accuracy_grade, f_pb, f_fa, running_in, tip_relief, application_factor, reduced_mass
         Assumptions of ISO 6336-1 method B, see
         :func:`gearcore.iso6336_kv.iso6336_dynamic_factor` (defaults: grade 7, f_pb and f_fa
@@ -409,10 +420,12 @@ def dynamic_factor(system, rpm, *, pair=None, start="up", y0=None, transient=300
             status[k], reason[k] = "diverged", r.message or "the state left the bound"
             prev = None
             continue
-        growth = _growth(r, eq, periods)
-        if growth > growth_tol:
+        grown, projected = _growth(r, eq, periods)
+        if projected > growth_tol:
             status[k] = "growing"
-            reason[k] = (f"the peak deflection grew by a factor {growth:.3g} over the recorded periods: "
+            trend = ("and does not level off" if math.isinf(projected)
+                     else f"and would reach {projected:.3g} times its start")
+            reason[k] = (f"the peak deflection grew by a factor {grown:.3g} over the recorded periods {trend}: "
                          "not a steady response (a parametric instability, or raise transient)")
             prev = None
             continue
