@@ -1,7 +1,7 @@
 // Dormand-Prince 8(5,3) after Hairer, Norsett and Wanner, "Solving Ordinary Differential Equations
 // I" (2nd ed., section II.10) and their code dop853: same coefficients, error norm, step-size
 // control and dense output. Added here: stops exactly at t_stop, outputs interpolated on the dense
-// output, and event location of the backlash boundaries on the dense output.
+// output; the event location on the dense output is dop853_events.hpp's.
 #include "gearcore/integrate/dop853_integrator.hpp"
 
 #include <algorithm>
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "gearcore/common/errors.hpp"
+#include "gearcore/integrate/dop853_events.hpp"
 #include "gearcore/integrate/dop853_tableau.hpp"
 
 // x86 builds without AVX2 (the portable default) also carry an AVX2 + FMA copy of the stepping
@@ -45,8 +46,6 @@ bool have_avx2_fma() {
   return yes;
 }
 #endif
-
-int sign(double x) { return (x > 0.0) - (x < 0.0); }
 
 // Work arrays: of compile-time size when N > 0 (the loops over components unroll and vectorise),
 // sized once at bind() when N == 0. Nothing is allocated while integrating.
@@ -499,143 +498,20 @@ class Stepper final : public Dop853Integrator::Engine {
                     wt[11] * k15[i]);
   }
 
-  // w3 on the continuous extension and its theta-derivative (forward-mode through the nesting).
-  void dense_w(double th, double& v, double& dv) const {
-    const double th1 = 1.0 - th;
-    // Innermost first: p = rc7; p = rc6 + th p; p = rc5 + th1 p; ... alternating th1 and th.
-    double p = rcw_[7], dp = 0.0;
-    const double mul[7] = {th, th1, th, th1, th, th1, th};
-    const double dmul[7] = {1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0};
-    for (int j = 6; j >= 0; --j) {
-      const double q = rcw_[j] + mul[j] * p;
-      dp = mul[j] * dp + dmul[j] * p;
-      p = q;
-    }
-    v = p;
-    dv = dp;
-  }
-  double dense_g(double th, int i) const {
-    double v, dv;
-    dense_w(th, v, dv);
-    return v - c_[i];
-  }
-  double dense_dw(double th) const {
-    double v, dv;
-    dense_w(th, v, dv);
-    return dv;
-  }
-
-  // Illinois (modified regula falsi) on [lo, hi] for a sign change of f, to the resolution of the
-  // time axis; returns the end of the final bracket on hi's side (the side past the crossing).
-  template <class F>
-  double illinois(F f, double lo, double flo, double hi, double fhi) const {
-    const double tol = 2.0 * kEps * std::max(1.0, std::fabs(told_) / std::fabs(hold_));
-    int side = 0;
-    for (int it = 0; it < 200 && hi - lo > tol; ++it) {
-      double m = hi - fhi * (hi - lo) / (fhi - flo);
-      if (!(m > lo && m < hi)) m = 0.5 * (lo + hi);
-      const double fm = f(m);
-      if (fm == 0.0) return m;
-      if (sign(fm) == sign(flo)) {
-        lo = m;
-        flo = fm;
-        if (side == -1) fhi *= 0.5;
-        side = -1;
-      } else {
-        hi = m;
-        fhi = fm;
-        if (side == 1) flo *= 0.5;
-        side = 1;
-      }
-    }
-    return hi;
-  }
-
-  // The first crossing of g_i = w3 - c_i in a watched direction within [0, 1] of the last step, or
-  // -1. g is monotone between the end points and the extremum theta_e (if any) of the dense w3.
-  double locate(int i, int dir, int& found_dir) {
-    double lo_b[2], hi_b[2];
-    int nb = 0;
-    const double d0 = hold_ * k_[0][w_], d1 = hold_ * k_[12][w_];
-    if (sign(d0) * sign(d1) < 0) {
-      const double te = illinois([this](double th) { return dense_dw(th); }, 0.0, d0, 1.0, d1);
-      lo_b[0] = 0.0, hi_b[0] = te;
-      lo_b[1] = te, hi_b[1] = 1.0;
-      nb = 2;
-    } else {
-      lo_b[0] = 0.0, hi_b[0] = 1.0;
-      nb = 1;
-    }
-    for (int b = 0; b < nb; ++b) {
-      const double a = lo_b[b], z = hi_b[b];
-      const double ga = a == 0.0 ? yold_[w_] - c_[i] : dense_g(a, i);
-      const double gz = z == 1.0 ? y_[w_] - c_[i] : dense_g(z, i);
-      // Leaving a zero at the start of a monotone piece is no crossing.
-      if (ga == 0.0 || (gz != 0.0 && sign(ga) == sign(gz))) continue;
-      const int d = gz > ga ? 1 : -1;
-      if (dir != 0 && d != dir) continue;
-      found_dir = d;
-      if (gz == 0.0) return z;
-      return illinois([this, i](double th) { return dense_g(th, i); }, a, ga, z, gz);
-    }
-    return -1.0;
-  }
-
-  // Screens the accepted step for crossings of the watched boundaries from the end values and end
-  // slopes alone; builds the dense output only for a possible crossing, then locates the first.
+  // The first crossing of a watched boundary in the accepted step (dop853_events.hpp); the dense
+  // output is built only when the end data leave one possible.
   void find_event(const int* dirs) {
-    const double wa = yold_[w_], wb = y_[w_];
-    const double va = k_[0][w_], vb = k_[12][w_];
-    const double h = hold_;
-    double best = 2.0;
-    int best_i = -1, best_dir = 0;
-    for (int i = 0; i < nroots_; ++i) {
-      const double ga = wa - c_[i], gb = wb - c_[i];
-      // On the boundary at the start (a restart after a switch): the side it leaves towards.
-      const int sa = ga != 0.0 ? sign(ga) : sign(va);
-      const int sb = sign(gb);
-      bool maybe = false;
-      if (sa != 0 && sb != sa) {
-        maybe = dirs[i] == 0 || dirs[i] == -sa;
-      } else if (sa != 0 && sb == sa && ga != 0.0 && sign(va) == -sa && sign(vb) == sa) {
-        // Both ends on one side, moving towards the boundary and then away: a double crossing (one
-        // in each direction) is possible near the turning point. The cubic Hermite interpolant of
-        // the end data places
-        // the extremum; the dense output decides whenever the boundary is no farther from that
-        // extremum than the excursion within the step.
-        const double d0 = h * va, d1 = h * vb;
-        // p(s) = ga + d0 s + A s^2 + B s^3 with p(1) = gb, p'(1) = d1.
-        const double A = 3.0 * (gb - ga) - 2.0 * d0 - d1, B = 2.0 * (ga - gb) + d0 + d1;
-        // p'(s) = d0 + 2A s + 3B s^2 has one root in (0, 1) (d0 and d1 differ in sign).
-        double s;
-        if (B == 0.0) s = -d0 / (2.0 * A);
-        else {
-          const double disc = std::max(0.0, A * A - 3.0 * B * d0);
-          const double q = -(A + (A >= 0.0 ? 1.0 : -1.0) * std::sqrt(disc));
-          const double r1 = q / (3.0 * B), r2 = q != 0.0 ? d0 / q : -1.0;
-          s = (r1 > 0.0 && r1 < 1.0) ? r1 : r2;
-        }
-        s = std::min(1.0, std::max(0.0, s));
-        const double pe = ga + s * (d0 + s * (A + s * B));
-        const double excursion = std::max(std::fabs(ga - pe), std::fabs(gb - pe));
-        maybe = sign(pe) != sa || std::fabs(pe) <= excursion;
-      }
-      if (!maybe) continue;
+    const dop853_events::StepEnds ends{told_, hold_, yold_[w_], y_[w_], k_[0][w_], k_[12][w_]};
+    const dop853_events::Crossing first = dop853_events::first_crossing(ends, c_, dirs, nroots_, [this] {
       ensure_dense();
-      int d = 0;
-      const double th = locate(i, dirs[i], d);
-      if (th >= 0.0 && th < best) {
-        best = th;
-        best_i = i;
-        best_dir = d;
-      }
-    }
-    if (best_i < 0) return;
+      return static_cast<const double*>(rcw_);
+    });
+    if (first.index < 0) return;
     root_pending_ = true;
-    root_theta_ = best;
-    root_index_ = best_i;
-    root_dir_ = best_dir;
-    root_t_ = best >= 1.0 ? t_ : told_ + best * hold_;
+    root_theta_ = first.theta;
+    root_index_ = first.index;
+    root_dir_ = first.dir;
+    root_t_ = first.theta >= 1.0 ? t_ : told_ + first.theta * hold_;
     if (root_t_ > t_) root_t_ = t_;
   }
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core
+from ._result import ResultMixin
 from ._validate import integer, vector
 from .model import Model
 from .options import DEFAULT_METHOD, integrator_options
@@ -38,8 +39,8 @@ __all__ = [
 # ---------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class LyapunovResult:
+@dataclass(frozen=True, repr=False)
+class LyapunovResult(ResultMixin):
     """Lyapunov exponents of one response (per unit of nondimensional time tau).
 
     Attributes
@@ -72,6 +73,8 @@ class LyapunovResult:
     True
     """
 
+    _XARRAY = "lyapunov_to_xarray"
+
     exponents: np.ndarray
     error: np.ndarray
     sum: float
@@ -83,29 +86,6 @@ class LyapunovResult:
     settings: dict
     model: Model = field(repr=False)
     status: str = "ok"
-
-    def to_xarray(self):
-        """The result as an ``xarray.Dataset`` (:func:`gearcore.xarray_io.lyapunov_to_xarray`).
-
-        Returns
-        -------
-        xarray.Dataset
-            Named dimensions, ``units`` and ``long_name`` attributes (see
-            :func:`gearcore.xarray_io.lyapunov_to_xarray`).
-
-        Examples
-        --------
-        >>> import gearcore
-        >>> ds = gearcore.lyapunov(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), transient=20, periods=50).to_xarray()
-        """
-        from .xarray_io import lyapunov_to_xarray
-
-        return lyapunov_to_xarray(self)
-
-    def __repr__(self):
-        from .xarray_io import summary
-
-        return summary(self)
 
     @property
     def largest(self):
@@ -219,8 +199,8 @@ def lyapunov(model, *, rpm=None, transient=500, periods=2000, renormalize=1, n=N
 # ---------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class FloquetResult:
+@dataclass(frozen=True, repr=False)
+class FloquetResult(ResultMixin):
     """A period-n orbit of the stroboscopic map and its Floquet multipliers.
 
     Attributes
@@ -267,6 +247,8 @@ class FloquetResult:
     (True, (2,))
     """
 
+    _XARRAY = "floquet_to_xarray"
+
     orbit: np.ndarray
     multipliers: np.ndarray
     max_modulus: float
@@ -282,29 +264,6 @@ class FloquetResult:
     settings: dict
     model: Model = field(repr=False)
     status: str = "ok"
-
-    def to_xarray(self):
-        """The result as an ``xarray.Dataset`` (:func:`gearcore.xarray_io.floquet_to_xarray`).
-
-        Returns
-        -------
-        xarray.Dataset
-            Named dimensions, ``units`` and ``long_name`` attributes (see
-            :func:`gearcore.xarray_io.floquet_to_xarray`).
-
-        Examples
-        --------
-        >>> import gearcore
-        >>> ds = gearcore.floquet(gearcore.Model(dof=1, Omega=0.895, Pm=0.1, Ea=0.1)).to_xarray()
-        """
-        from .xarray_io import floquet_to_xarray
-
-        return floquet_to_xarray(self)
-
-    def __repr__(self):
-        from .xarray_io import summary
-
-        return summary(self)
 
     @property
     def exponents(self):

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._result import ResultMixin
 from ._validate import choice, integer, real, speeds, vector
 from .units import static_state
 
@@ -16,8 +17,8 @@ __all__ = ["DynamicFactorResult", "dynamic_factor", "plot_dynamic_factor", "reso
 _STARTS = ("up", "down", "fresh")
 
 
-@dataclass(frozen=True)
-class DynamicFactorResult:
+@dataclass(frozen=True, repr=False)
+class DynamicFactorResult(ResultMixin):
     """Dynamic factor and the response in SI units at each pinion speed.
 
     Attributes
@@ -72,6 +73,8 @@ class DynamicFactorResult:
     ((1,), True)
     """
 
+    _XARRAY = "dynamic_factor_to_xarray"
+
     rpm: np.ndarray
     Omega: np.ndarray
     kv: np.ndarray
@@ -119,26 +122,6 @@ class DynamicFactorResult:
         i = int(np.argmax(kv))
         return float(self.rpm[i]), float(self.kv[i])
 
-    def to_xarray(self):
-        """The result as an ``xarray.Dataset`` (:func:`gearcore.xarray_io.dynamic_factor_to_xarray`).
-
-        Returns
-        -------
-        xarray.Dataset
-            Named dimensions, ``units`` and ``long_name`` attributes (see
-            :func:`gearcore.xarray_io.dynamic_factor_to_xarray`).
-
-        Examples
-        --------
-        >>> import gearcore
-        >>> kv = gearcore.dynamic_factor(gearcore.presets.paper_drive(), [1500.0], transient=100, periods=10)
-        >>> kv.to_xarray()["kv"].dims
-        ('rpm',)
-        """
-        from .xarray_io import dynamic_factor_to_xarray
-
-        return dynamic_factor_to_xarray(self)
-
     def table(self):
         """The result as a Markdown table (one row per speed).
 
@@ -180,11 +163,6 @@ class DynamicFactorResult:
         >>> fig = kv.plot()
         """
         return plot_dynamic_factor(self, ax=ax)
-
-    def __repr__(self):
-        from .xarray_io import summary
-
-        return summary(self)
 
 
 def resonance_omegas(model):

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core
+from ._result import ResultMixin
 from ._validate import integer, vector
 from .model import Model
 from .options import DEFAULT_METHOD, METHODS as _METHODS, integrator_options
@@ -20,8 +21,8 @@ METHODS = tuple(sorted(_METHODS))
 MAX_SAMPLES = 500_000_000
 
 
-@dataclass(frozen=True)
-class SimulationResult:
+@dataclass(frozen=True, repr=False)
+class SimulationResult(ResultMixin):
     """The recorded part of a response (nondimensional units).
 
     Attributes
@@ -63,6 +64,8 @@ class SimulationResult:
     (2, 4)
     """
 
+    _XARRAY = "simulation_to_xarray"
+
     t: np.ndarray
     y: np.ndarray
     force: np.ndarray
@@ -87,31 +90,6 @@ class SimulationResult:
         from .units import SIResponse
 
         return SIResponse(self, self.system, self.rpm)
-
-    def to_xarray(self):
-        """The result as an ``xarray.Dataset`` (see :func:`gearcore.xarray_io.simulation_to_xarray`).
-
-        Returns
-        -------
-        xarray.Dataset
-            Named dimensions, ``units`` and ``long_name`` attributes (see
-            :func:`gearcore.xarray_io.simulation_to_xarray`).
-
-        Examples
-        --------
-        >>> import gearcore
-        >>> r = gearcore.simulate(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), transient=10, periods=4)
-        >>> r.to_xarray()["poincare"].dims
-        ('sample', 'state')
-        """
-        from .xarray_io import simulation_to_xarray
-
-        return simulation_to_xarray(self)
-
-    def __repr__(self):
-        from .xarray_io import summary
-
-        return summary(self)
 
     @property
     def success(self):

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core
+from ._result import ResultMixin
 from ._validate import choice, flag, integer, real, vector
 from .memory import check_memory
 from .model import PARAMETERS, Model
@@ -139,8 +140,8 @@ def run_sweep(models, settings, *, y0=None, continuation=False, order=(), thread
                                             threads=threads), report)
 
 
-@dataclass(frozen=True)
-class BifurcationResult:
+@dataclass(frozen=True, repr=False)
+class BifurcationResult(ResultMixin):
     """A bifurcation sweep: the attractor at each parameter value (nondimensional states).
 
     Attributes
@@ -204,6 +205,8 @@ class BifurcationResult:
     >>> r.values.tolist(), r.poincare.shape[:2]
     ([0.8, 1.2], (2, 32))
     """
+
+    _XARRAY = "bifurcation_to_xarray"
 
     param: str
     values: np.ndarray
@@ -303,31 +306,6 @@ class BifurcationResult:
         x = np.repeat(self.values[ok], s)
         y = self.poincare[ok, :, i].ravel()
         return x, y
-
-    def to_xarray(self):
-        """The result as an ``xarray.Dataset`` (:func:`gearcore.xarray_io.bifurcation_to_xarray`).
-
-        Returns
-        -------
-        xarray.Dataset
-            Named dimensions, ``units`` and ``long_name`` attributes (see
-            :func:`gearcore.xarray_io.bifurcation_to_xarray`).
-
-        Examples
-        --------
-        >>> import gearcore
-        >>> r = gearcore.bifurcation(gearcore.Model(dof=1), "Omega", [0.9, 1.1], transient=10, samples=32)
-        >>> r.to_xarray()["period"].dims
-        ('Omega',)
-        """
-        from .xarray_io import bifurcation_to_xarray
-
-        return bifurcation_to_xarray(self)
-
-    def __repr__(self):
-        from .xarray_io import summary
-
-        return summary(self)
 
 
 

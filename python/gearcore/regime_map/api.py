@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _core
+from .._result import ResultMixin
 from .._validate import flag, integer, real, vector
 from ..model import Model
 from ..options import integrator_options
@@ -23,8 +24,8 @@ from .plot import plot_regime_map
 from .store import _fingerprint, _jsonable, _MemorySink, _open_store, _ZarrSink
 
 
-@dataclass(frozen=True)
-class RegimeMap:
+@dataclass(frozen=True, repr=False)
+class RegimeMap(ResultMixin):
     """A regime map over two parameters; 2-D arrays have shape ``(len(y), len(x))``.
 
     Attributes
@@ -70,6 +71,8 @@ class RegimeMap:
     (3, 2)
     """
 
+    _XARRAY = "regime_map_to_xarray"
+
     x_name: str
     y_name: str
     x: np.ndarray
@@ -90,32 +93,6 @@ class RegimeMap:
     done: np.ndarray = field(repr=False)
     settings: dict = field(repr=False)
     store: str = None
-
-    def to_xarray(self):
-        """The result as an ``xarray.Dataset`` (:func:`gearcore.xarray_io.regime_map_to_xarray`).
-
-        Returns
-        -------
-        xarray.Dataset
-            Named dimensions, ``units`` and ``long_name`` attributes (see
-            :func:`gearcore.xarray_io.regime_map_to_xarray`).
-
-        Examples
-        --------
-        >>> import gearcore
-        >>> m = gearcore.regime_map(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), ("Omega", [0.8, 1.2]),
-        ...                         ("Ea", [0.05, 0.1]), transient=20, samples=32, progress=False)
-        >>> m.to_xarray()["period"].dims
-        ('Ea', 'Omega')
-        """
-        from ..xarray_io import regime_map_to_xarray
-
-        return regime_map_to_xarray(self)
-
-    def __repr__(self):
-        from ..xarray_io import summary
-
-        return summary(self)
 
     @property
     def shape(self):
