@@ -61,7 +61,12 @@ def _doctests():
     for name, obj in _documented_objects():
         members = [(name, obj)]
         if inspect.isclass(obj):
-            members += [(f"{name}.{m}", v) for m, v in vars(obj).items()
+            # Its own members and those of gearcore's own bases (the result mixin's to_xarray).
+            own = {}
+            for base in reversed(obj.__mro__):
+                if base is obj or base.__module__.startswith("gearcore."):
+                    own.update(vars(base))
+            members += [(f"{name}.{m}", v) for m, v in own.items()
                         if not m.startswith("_") and (inspect.isfunction(v) or isinstance(v, (property, classmethod, staticmethod)))]
         for mname, m in members:
             target = getattr(m, "__func__", None) or getattr(m, "fget", None) or m

@@ -109,7 +109,8 @@ def basins(model_or_system, *, rpm=None, w3=(-2.0, 4.0, 41), dw3=(-2.0, 2.0, 41)
     Raises
     ------
     ValueError
-        Bad arguments, before any integration.
+        Bad arguments (a grid that is not (lo, hi, n) with hi > lo, a ``reference`` of another
+        model), before any integration.
 
     Examples
     --------

@@ -181,6 +181,7 @@ class Drive:
         Returns
         -------
         gearcore.Model
+            ``self.system.model(rpm, **overrides)``.
 
         Examples
         --------
@@ -262,6 +263,7 @@ def drive_from_dict(data):
     Returns
     -------
     gearcore.config.Drive
+        The validated gears, pair, mesh stiffness and :class:`gearcore.GearSystem`.
 
     Examples
     --------

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._docstrings import figure_doc
 from ._result import ResultMixin
 from ._validate import choice, integer, real, speeds, vector
 from .units import static_state
@@ -149,19 +150,11 @@ class DynamicFactorResult(ResultMixin):
                 f"{self.impact_velocity[i]:.3g} | {self.status[i]} |")
         return "\n".join(rows)
 
+    @figure_doc(">>> import gearcore",
+                ">>> kv = gearcore.dynamic_factor(gearcore.presets.paper_drive(), [1500.0], transient=100, periods=10)",
+                ">>> fig = kv.plot()")
     def plot(self, ax=None):
-        """:func:`plot_dynamic_factor` of this result; returns the figure.
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-
-        Examples
-        --------
-        >>> import gearcore
-        >>> kv = gearcore.dynamic_factor(gearcore.presets.paper_drive(), [1500.0], transient=100, periods=10)
-        >>> fig = kv.plot()
-        """
+        """:func:`plot_dynamic_factor` of this result; returns the figure."""
         return plot_dynamic_factor(self, ax=ax)
 
 

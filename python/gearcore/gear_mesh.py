@@ -213,6 +213,7 @@ class MeshStiffness:
         Returns
         -------
         gearcore.Stiffness
+            Kind ``table``: the computed points joined linearly (N/m over the mesh phase).
 
         Examples
         --------
@@ -233,6 +234,7 @@ class MeshStiffness:
         Returns
         -------
         gearcore.Stiffness
+            Kind ``piecewise_chebyshev``, one series per smooth piece (N/m).
 
         Examples
         --------
@@ -250,6 +252,7 @@ class MeshStiffness:
         Returns
         -------
         gearcore.Stiffness
+            Kind ``fourier``: the mean and the first ``n`` cosine and sine terms (N/m).
 
         Examples
         --------

@@ -166,6 +166,7 @@ class Model:
         Returns
         -------
         gearcore.Model
+            A new model with ``changes`` applied; ``self`` is left as it is.
 
         Examples
         --------

@@ -4,6 +4,8 @@
 
 import numpy as np
 
+from ._docstrings import figure_doc
+
 __all__ = ["plot_mesh_stiffness"]
 
 
@@ -19,6 +21,8 @@ def _is_paper_pair(pair):
     return (pair.pinion.teeth, pair.gear.teeth) == (23, 120) and abs(pair.pinion.module - 8e-3) < 1e-9
 
 
+@figure_doc(">>> import gearcore",
+            ">>> fig = plot_mesh_stiffness(gearcore.mesh_stiffness(gearcore.paper_pair(), points=90))")
 def plot_mesh_stiffness(result, ax=None, paper_fit=None):
     """Figure of the mesh stiffness (10^9 N/m) over the normalised mesh phase s = phi / 2 pi.
 
@@ -33,14 +37,6 @@ def plot_mesh_stiffness(result, ax=None, paper_fit=None):
         Default: only for the paper's pair (23/120 teeth, module 8 mm), the one it describes; on
         another pair it would only set the scale.
 
-    Returns
-    -------
-    matplotlib.figure.Figure
-
-    Examples
-    --------
-    >>> import gearcore
-    >>> fig = plot_mesh_stiffness(gearcore.mesh_stiffness(gearcore.paper_pair(), points=90))
     """
     import matplotlib.pyplot as plt
 

@@ -6,11 +6,20 @@ the unit circle (the paper's Figs. 6-20)."""
 
 import numpy as np
 
+from ._docstrings import append_sections, examples, figure_doc
 from .labels import axis_label
 
 __all__ = ["amplitude_spectrum", "plot_bifurcation", "plot_floquet_max", "plot_lyapunov",
            "plot_multipliers", "plot_phase_portrait", "plot_poincare", "plot_response",
            "plot_spectrum", "plot_time_history"]
+
+# The set-up lines of the examples: a recorded response, a sweep with exponents and multipliers.
+_IMPORT = (">>> import gearcore",)
+_RESPONSE = _IMPORT + (">>> r = gearcore.simulate(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), transient=20, periods=8)",)
+_SWEEP = _IMPORT + (
+    '>>> sweep = gearcore.bifurcation(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), "Omega", [0.8, 1.2],',
+    "...                              transient=20, samples=32, lyapunov=True, lyapunov_periods=50,",
+    "...                              floquet=True)")
 
 
 def _axes(ax, figsize=(5.0, 4.0)):
@@ -50,6 +59,7 @@ def _coord(result, coord):
     return index[coord]
 
 
+@append_sections(examples(*_RESPONSE, ">>> f, a = amplitude_spectrum(r)", ">>> f.shape == a.shape", "True"))
 def amplitude_spectrum(result, coord="w3"):
     """One-sided amplitude spectrum of a recorded coordinate.
 
@@ -62,14 +72,6 @@ def amplitude_spectrum(result, coord="w3"):
     -------
     frequency, amplitude : ndarray
         Multiples of the mesh frequency, and the coordinate's units.
-
-    Examples
-    --------
-    >>> import gearcore
-    >>> r = gearcore.simulate(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), transient=20, periods=8)
-    >>> f, a = amplitude_spectrum(r)
-    >>> f.shape == a.shape
-    True
     """
     i = _coord(result, coord)
     x = result.y[:, i] - result.y[:, i].mean()
@@ -81,20 +83,9 @@ def amplitude_spectrum(result, coord="w3"):
     return freq, amp
 
 
+@figure_doc(*_RESPONSE, ">>> fig = plot_phase_portrait(r)")
 def plot_phase_portrait(result, coord="w3", ax=None):
-    """Phase-plane trajectory (coord, coord') of the recorded response, Poincare points on top.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        The figure drawn on (that of ``ax`` when given).
-
-    Examples
-    --------
-    >>> import gearcore
-    >>> r = gearcore.simulate(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), transient=20, periods=8)
-    >>> fig = plot_phase_portrait(r)
-    """
+    """Phase-plane trajectory (coord, coord') of the recorded response, Poincare points on top."""
     i = _coord(result, coord)
     fig, ax = _axes(ax)
     ax.plot(result.y[:, i], result.y[:, i + 1], lw=0.6, color="tab:blue")
@@ -104,6 +95,7 @@ def plot_phase_portrait(result, coord="w3", ax=None):
     return fig
 
 
+@figure_doc(*_RESPONSE, ">>> fig = plot_poincare(r)")
 def plot_poincare(result, coord="w3", ax=None):
     """Poincare map at mesh phase 0: (coord, coord') at the start of every recorded period.
 
@@ -111,17 +103,6 @@ def plot_poincare(result, coord="w3", ax=None):
     a period-1 response, its points equal to round-off) is drawn as the one point it is, in a
     window of +-5 % of its magnitude (at least +-0.05), with a note; the tick labels never use
     matplotlib's offset notation, which would show round-off as a scattered cloud.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        The figure drawn on (that of ``ax`` when given).
-
-    Examples
-    --------
-    >>> import gearcore
-    >>> r = gearcore.simulate(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), transient=20, periods=8)
-    >>> fig = plot_poincare(r)
     """
     i = _coord(result, coord)
     fig, ax = _axes(ax)
@@ -144,20 +125,9 @@ def plot_poincare(result, coord="w3", ax=None):
     return fig
 
 
+@figure_doc(*_RESPONSE, ">>> fig = plot_time_history(r, periods=4)")
 def plot_time_history(result, coord="w3", periods=20, ax=None):
-    """The last ``periods`` mesh periods of coord against nondimensional time.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        The figure drawn on (that of ``ax`` when given).
-
-    Examples
-    --------
-    >>> import gearcore
-    >>> r = gearcore.simulate(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), transient=20, periods=8)
-    >>> fig = plot_time_history(r, periods=4)
-    """
+    """The last ``periods`` mesh periods of coord against nondimensional time."""
     i = _coord(result, coord)
     fig, ax = _axes(ax)
     spp = result.settings["samples_per_period"]
@@ -170,20 +140,9 @@ def plot_time_history(result, coord="w3", periods=20, ax=None):
     return fig
 
 
+@figure_doc(*_RESPONSE, ">>> fig = plot_spectrum(r)")
 def plot_spectrum(result, coord="w3", max_harmonic=4.0, ax=None):
-    """Amplitude spectrum over frequency in multiples of the mesh frequency.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        The figure drawn on (that of ``ax`` when given).
-
-    Examples
-    --------
-    >>> import gearcore
-    >>> r = gearcore.simulate(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), transient=20, periods=8)
-    >>> fig = plot_spectrum(r)
-    """
+    """Amplitude spectrum over frequency in multiples of the mesh frequency."""
     freq, amp = amplitude_spectrum(result, coord)
     fig, ax = _axes(ax)
     keep = freq <= max_harmonic
@@ -193,22 +152,10 @@ def plot_spectrum(result, coord="w3", max_harmonic=4.0, ax=None):
     return fig
 
 
+@figure_doc(*_RESPONSE, ">>> fig = plot_response(r)", ">>> len(fig.axes)", "4")
 def plot_response(result, coord="w3", title=None):
     """The paper's four-panel figure (Figs. 8-10): phase portrait, Poincare map, time history,
     amplitude spectrum.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        The figure drawn on (that of ``ax`` when given).
-
-    Examples
-    --------
-    >>> import gearcore
-    >>> r = gearcore.simulate(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), transient=20, periods=8)
-    >>> fig = plot_response(r)
-    >>> len(fig.axes)
-    4
     """
     import matplotlib.pyplot as plt
 
@@ -279,23 +226,11 @@ def _robust_ylim(ax, y):
     return above.sum() + below.sum()
 
 
+@figure_doc(*_SWEEP, ">>> fig = plot_bifurcation(sweep)")
 def plot_bifurcation(result, coord="w3", ax=None, ms=1.0):
     """Bifurcation diagram: the Poincare samples of ``coord`` ("w3", "w3'", "w1", ...) at mesh
     phase 0 over the swept parameter (the paper's Figs. 6 and 11). Failed and diverged points are
     marked below the data (red x, purple triangle) and never plotted as values.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        The figure drawn on (that of ``ax`` when given).
-
-    Examples
-    --------
-    >>> import gearcore
-    >>> sweep = gearcore.bifurcation(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), "Omega", [0.8, 1.2],
-    ...                              transient=20, samples=32, lyapunov=True, lyapunov_periods=50,
-    ...                              floquet=True)
-    >>> fig = plot_bifurcation(sweep)
     """
     result.coordinate(coord)  # validates the name
     fig, ax = _axes(ax, figsize=(7.0, 4.5))
@@ -312,6 +247,7 @@ def plot_bifurcation(result, coord="w3", ax=None, ms=1.0):
     return fig
 
 
+@figure_doc(*_SWEEP, ">>> fig = plot_lyapunov(sweep)")
 def plot_lyapunov(result, ax=None, errorbars=True):
     """Lyapunov exponent curve.
 
@@ -321,19 +257,6 @@ def plot_lyapunov(result, ax=None, errorbars=True):
     :class:`gearcore.analysis.LyapunovResult`: the running estimates of every exponent over the
     averaging time (convergence), the trace of the Jacobian dashed for reference.
     Exponents per unit of nondimensional time tau.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        The figure drawn on (that of ``ax`` when given).
-
-    Examples
-    --------
-    >>> import gearcore
-    >>> sweep = gearcore.bifurcation(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), "Omega", [0.8, 1.2],
-    ...                              transient=20, samples=32, lyapunov=True, lyapunov_periods=50,
-    ...                              floquet=True)
-    >>> fig = plot_lyapunov(sweep)
     """
     fig, ax = _axes(ax, figsize=(7.0, 4.5))
     if hasattr(result, "running"):
@@ -360,23 +283,11 @@ def plot_lyapunov(result, ax=None, errorbars=True):
                         f"Largest Lyapunov exponent over {result.param}")
 
 
+@figure_doc(*_SWEEP, ">>> fig = plot_floquet_max(sweep)")
 def plot_floquet_max(result, ax=None):
     """Largest Floquet multiplier modulus of the continued period-n orbit over the swept parameter
     (the paper's Figs. 17 and 19), with the unit line: above it the orbit is unstable. Points
     where Newton did not converge are left out; failed and diverged points are marked.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        The figure drawn on (that of ``ax`` when given).
-
-    Examples
-    --------
-    >>> import gearcore
-    >>> sweep = gearcore.bifurcation(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), "Omega", [0.8, 1.2],
-    ...                              transient=20, samples=32, lyapunov=True, lyapunov_periods=50,
-    ...                              floquet=True)
-    >>> fig = plot_floquet_max(sweep)
     """
     if result.floquet_max is None:
         raise ValueError("the sweep has no Floquet multipliers: run bifurcation(..., floquet=True)")
@@ -390,21 +301,12 @@ def plot_floquet_max(result, ax=None):
                         f"Largest Floquet multiplier of the period-{result.settings['floquet_n']} orbit")
 
 
+@figure_doc(*_IMPORT, ">>> fig = plot_multipliers(gearcore.floquet(gearcore.Model(dof=1, Omega=0.895, Pm=0.1, Ea=0.1)))")
 def plot_multipliers(result, ax=None):
     """Floquet multipliers in the complex plane with the unit circle (the paper's Figs. 18, 20).
 
     ``result`` is a :class:`gearcore.analysis.FloquetResult` or an array of complex multipliers.
     The dominant multiplier is drawn larger, in red if it lies outside the circle.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        The figure drawn on (that of ``ax`` when given).
-
-    Examples
-    --------
-    >>> import gearcore
-    >>> fig = plot_multipliers(gearcore.floquet(gearcore.Model(dof=1, Omega=0.895, Pm=0.1, Ea=0.1)))
     """
     mult = np.asarray(getattr(result, "multipliers", result), dtype=complex).ravel()
     fig, ax = _axes(ax, figsize=(5.0, 5.0))

@@ -55,6 +55,7 @@ class Stiffness:
         Returns
         -------
         gearcore.Stiffness
+            Kind ``constant``; mean = ``value``.
 
         Examples
         --------
@@ -248,6 +249,7 @@ class Stiffness:
         Returns
         -------
         gearcore.Stiffness
+            A new waveform of the same kind, its mean ``factor`` times this one's.
 
         Examples
         --------

@@ -243,6 +243,7 @@ class BifurcationResult(ResultMixin):
         Returns
         -------
         str
+            The counts, then the first failure's reason (at most 300 characters).
 
         Examples
         --------

@@ -252,6 +252,7 @@ class GearSystem:
         Returns
         -------
         gearcore.GearSystem
+            This drive with k2 = K k1; every other field as it is.
 
         Examples
         --------
@@ -273,7 +274,7 @@ class GearSystem:
         Returns
         -------
         float
-            rad/s.
+            2 pi rpm / 60 (rad/s).
 
         Examples
         --------
@@ -384,7 +385,7 @@ class GearSystem:
         Returns
         -------
         float
-            rad/s.
+            The wheelset's angular speed (rad/s), slower than the pinion's by Z1/Z2.
 
         Examples
         --------
@@ -406,6 +407,7 @@ class GearSystem:
         Returns
         -------
         gearcore.Model
+            The coefficients above, and the mesh stiffness normalised by its mean.
 
         Examples
         --------

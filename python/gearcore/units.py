@@ -118,7 +118,7 @@ def simulate_system(system, rpm, **options):
     Raises
     ------
     ValueError
-        Bad arguments, before any integration.
+        ``system`` not a GearSystem, a bad ``rpm`` or option, before any integration.
 
     Examples
     --------

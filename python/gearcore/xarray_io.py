@@ -458,6 +458,7 @@ def summary(result):
     Returns
     -------
     str
+        ``Kind(...)`` on one line, no numbers beyond the ranges.
 
     Examples
     --------

@@ -16,6 +16,7 @@ def paper_file():
     Returns
     -------
     pathlib.Path
+        ``paper.toml`` in the installed package.
 
     Examples
     --------
@@ -39,6 +40,7 @@ def paper_drive(stiffness=None, harmonics=None, waveform=None):
     Returns
     -------
     gearcore.config.Drive
+        ``paper.toml`` read by :func:`gearcore.config.drive_from_dict`, with the changes asked for.
 
     Examples
     --------
@@ -67,6 +69,7 @@ def paper(stiffness=None, harmonics=None, waveform=None):
     Returns
     -------
     gearcore.GearSystem
+        ``paper_drive(stiffness, harmonics, waveform).system``.
 
     Examples
     --------

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _core
+from .._docstrings import figure_doc
 from .._result import ResultMixin
 from .._validate import flag, integer, real, vector
 from ..model import Model
@@ -104,20 +105,12 @@ class RegimeMap(ResultMixin):
         """Mask of the points that completed."""
         return self.status == "ok"
 
+    @figure_doc(">>> import gearcore",
+                '>>> m = gearcore.regime_map(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), ("Omega", [0.8, 1.2]),',
+                '...                         ("Ea", [0.05, 0.1]), transient=20, samples=32, progress=False)',
+                ">>> fig = m.plot()")
     def plot(self, kind="regime", ax=None):
-        """:func:`plot_regime_map` of this map; returns the figure.
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-
-        Examples
-        --------
-        >>> import gearcore
-        >>> m = gearcore.regime_map(gearcore.Model(dof=1, Pm=0.1, Ea=0.1), ("Omega", [0.8, 1.2]),
-        ...                         ("Ea", [0.05, 0.1]), transient=20, samples=32, progress=False)
-        >>> fig = m.plot()
-        """
+        """:func:`plot_regime_map` of this map; returns the figure."""
         return plot_regime_map(self, kind=kind, ax=ax)
 
 
