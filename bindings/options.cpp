@@ -22,6 +22,16 @@ void vector_field(py::class_<T>& c, const char* name, std::vector<double> T::*fi
       [field, name](T& o, const py::object& v) { o.*field = v.is_none() ? std::vector<double>{} : as_vector(v, name); });
 }
 
+// An analysis's option struct as a Python class: default-constructed, with the two fields every
+// analysis has (its integrator settings and the start state y0); the caller adds its own fields.
+template <class T>
+py::class_<T> analysis_options(py::module_& m, const char* name) {
+  py::class_<T> c(m, name);
+  c.def(py::init<>()).def_readwrite("integrator", &T::integrator);
+  vector_field(c, "y0", &T::y0);
+  return c;
+}
+
 }  // namespace
 
 void register_options(py::module_& m) {
@@ -39,36 +49,26 @@ void register_options(py::module_& m) {
       .def_readwrite("propagator_degree", &IntegratorOptions::propagator_degree)
       .def("validate", [](const IntegratorOptions& o) { validate(o); });
 
-  py::class_<SimulationOptions> sim(m, "SimulationOptions");
-  sim.def(py::init<>())
+  analysis_options<SimulationOptions>(m, "SimulationOptions")
       .def_readwrite("transient", &SimulationOptions::transient)
       .def_readwrite("periods", &SimulationOptions::periods)
-      .def_readwrite("samples_per_period", &SimulationOptions::samples_per_period)
-      .def_readwrite("integrator", &SimulationOptions::integrator);
-  vector_field(sim, "y0", &SimulationOptions::y0);
+      .def_readwrite("samples_per_period", &SimulationOptions::samples_per_period);
 
-  py::class_<LyapunovOptions> lyap(m, "LyapunovOptions");
-  lyap.def(py::init<>())
+  analysis_options<LyapunovOptions>(m, "LyapunovOptions")
       .def_readwrite("transient", &LyapunovOptions::transient)
       .def_readwrite("periods", &LyapunovOptions::periods)
       .def_readwrite("renormalize", &LyapunovOptions::renormalize)
       .def_readwrite("nexp", &LyapunovOptions::nexp)
-      .def_readwrite("blocks", &LyapunovOptions::blocks)
-      .def_readwrite("integrator", &LyapunovOptions::integrator);
-  vector_field(lyap, "y0", &LyapunovOptions::y0);
+      .def_readwrite("blocks", &LyapunovOptions::blocks);
 
-  py::class_<FloquetOptions> floq(m, "FloquetOptions");
-  floq.def(py::init<>())
+  analysis_options<FloquetOptions>(m, "FloquetOptions")
       .def_readwrite("n", &FloquetOptions::n)
       .def_readwrite("transient", &FloquetOptions::transient)
       .def_readwrite("tol", &FloquetOptions::tol)
       .def_readwrite("max_iter", &FloquetOptions::max_iter)
-      .def_readwrite("imag_tol", &FloquetOptions::imag_tol)
-      .def_readwrite("integrator", &FloquetOptions::integrator);
-  vector_field(floq, "y0", &FloquetOptions::y0);
+      .def_readwrite("imag_tol", &FloquetOptions::imag_tol);
 
-  py::class_<SweepOptions> sw(m, "SweepOptions");
-  sw.def(py::init<>())
+  analysis_options<SweepOptions>(m, "SweepOptions")
       .def_readwrite("transient", &SweepOptions::transient)
       .def_readwrite("samples", &SweepOptions::samples)
       .def_readwrite("max_period", &SweepOptions::max_period)
@@ -81,9 +81,7 @@ void register_options(py::module_& m) {
       .def_readwrite("lyapunov_periods", &SweepOptions::lyapunov_periods)
       .def_readwrite("lyapunov_renormalize", &SweepOptions::lyapunov_renormalize)
       .def_readwrite("floquet", &SweepOptions::floquet)
-      .def_readwrite("floquet_options", &SweepOptions::floquet_options)
-      .def_readwrite("integrator", &SweepOptions::integrator);
-  vector_field(sw, "y0", &SweepOptions::y0);
+      .def_readwrite("floquet_options", &SweepOptions::floquet_options);
 }
 
 }  // namespace gearcore_bindings

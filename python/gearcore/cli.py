@@ -330,6 +330,16 @@ _METHOD_HELP = ("integrator: dop853 (explicit Dormand-Prince 8(5,3), the fastest
                 "(SUNDIALS CVODE)")
 
 
+def _swept_parameter(p, start_help, stop_help):
+    """The drive file and the parameter interval of a command that follows one parameter
+    (bifurcation, continue)."""
+    p.add_argument("config")
+    p.add_argument("--param", required=True, help="rpm, K (k2/k1), a GearSystem field or a model coefficient")
+    p.add_argument("--from", type=float, required=True, dest="start_value", help=start_help)
+    p.add_argument("--to", type=float, required=True, dest="stop_value", help=stop_help)
+    p.add_argument("--rpm", type=float, default=1500.0, help="pinion speed when another parameter is followed")
+
+
 def build_parser():
     from . import __version__
     from .options import DEFAULT_METHOD, METHODS
@@ -369,12 +379,8 @@ def build_parser():
 
     p = sub.add_parser("bifurcation", help="sweep one parameter: diagram, Lyapunov exponent, Floquet "
                        "multiplier, regime table and arrays")
-    p.add_argument("config")
-    p.add_argument("--param", required=True, help="rpm, K (k2/k1), a GearSystem field or a model coefficient")
-    p.add_argument("--from", type=float, required=True, dest="start_value", help="first value")
-    p.add_argument("--to", type=float, required=True, dest="stop_value", help="last value")
+    _swept_parameter(p, "first value", "last value")
     p.add_argument("--points", type=int, default=101, help="number of values")
-    p.add_argument("--rpm", type=float, default=1500.0, help="pinion speed for sweeps of other parameters")
     p.add_argument("--transient", type=int, default=3000, help="mesh periods discarded per point")
     p.add_argument("--samples", type=int, default=64, help="Poincare samples per point")
     p.add_argument("--lyapunov-periods", type=int, default=300, dest="lyapunov_periods")
@@ -388,11 +394,7 @@ def build_parser():
 
     p = sub.add_parser("continue", help="continue a periodic orbit in one parameter: branch figure with its "
                        "stable and unstable parts and special points, arrays, table of special points")
-    p.add_argument("config")
-    p.add_argument("--param", required=True, help="rpm, K (k2/k1), a GearSystem field or a model coefficient")
-    p.add_argument("--from", type=float, required=True, dest="start_value", help="start value")
-    p.add_argument("--to", type=float, required=True, dest="stop_value", help="end of the interval")
-    p.add_argument("--rpm", type=float, default=1500.0, help="pinion speed for other parameters")
+    _swept_parameter(p, "start value", "end of the interval")
     p.add_argument("--n", type=int, default=1, help="period of the orbit in mesh periods")
     p.add_argument("--step", type=float, default=None, help="first step (parameter units)")
     p.add_argument("--max-steps", type=int, default=500, dest="max_steps", help="step limit")
