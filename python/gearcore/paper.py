@@ -18,6 +18,7 @@ from .progress import progress_callback
 from .sweep import bifurcation
 from .simulate import simulate
 from .system import Adhesion
+from . import paper_continuation as branches
 from .classify import (CHAOS_THRESHOLD, class_of, classes_of, floquet_classes,  # noqa: F401
                        regime_table)
 
@@ -225,6 +226,7 @@ class _Run:
     rep: _Report
     timings: dict
     summary: dict
+    results: dict = dataclasses.field(default_factory=dict)  # what later sections reuse
 
     @property
     def system(self):
@@ -308,8 +310,10 @@ def _speed_sweep(run):
     sp = run.sweep("speed sweep", run.system, "rpm", speeds, "speed sweep (paper fit)", floquet=True)
     _save(run.out, "speed_sweep", sp)
     rep.h(2, "Pinion speed 500-3000 rpm (Figs. 6, 7, 17)")
-    _figure(run, plot_bifurcation(sp), "fig06_bifurcation_speed.png",
-            "Fig. 6: bifurcation diagram, w3 at mesh phase 0 over the pinion speed.", "pinion speed (rpm)")
+    run.results["speed_sweep"] = sp
+    _figure(run, branches.overlay(run, plot_bifurcation(sp), sp), "fig06_bifurcation_speed.png",
+            "Fig. 6: bifurcation diagram, w3 at mesh phase 0 over the pinion speed." + branches.caption(run, "rpm"),
+            "pinion speed (rpm)")
     _figure(run, plot_lyapunov(sp), "fig07_lyapunov_speed.png",
             "Fig. 7: largest Lyapunov exponent (per unit nondimensional time) over the pinion speed.",
             "pinion speed (rpm)")
@@ -407,8 +411,9 @@ def _k_sweep(run):
     rep.p(f"The paper does not say at which speed it swept K; {K_SWEEP_RPM:g} rpm is assumed: it is where its "
           "own speed sweep has the period-2 response that its K sweep reports at the nominal K = 2. k1 is kept at "
           "4.5e9 N/m and k2 = K k1.")
-    for plot, name, cap in ((plot_bifurcation, "fig11_bifurcation_K.png", "Fig. 11: bifurcation diagram over K."),
-                            (plot_lyapunov, "fig12_lyapunov_K.png", "Fig. 12: largest Lyapunov exponent over K."),
+    _figure(run, branches.overlay(run, plot_bifurcation(ks), ks, rpm=K_SWEEP_RPM), "fig11_bifurcation_K.png",
+            "Fig. 11: bifurcation diagram over K." + branches.caption(run, "K"), "support stiffness ratio K = k2/k1")
+    for plot, name, cap in ((plot_lyapunov, "fig12_lyapunov_K.png", "Fig. 12: largest Lyapunov exponent over K."),
                             (plot_floquet_max, "fig19_floquet_K.png", "Fig. 19: largest Floquet multiplier over K.")):
         _figure(run, plot(ks), name, cap, "support stiffness ratio K = k2/k1")
     rep.p(f"Points that failed or diverged: {int((ks.status != 'ok').sum())}. {ks.floquet_summary()}.")
@@ -560,6 +565,7 @@ def reproduce(out, *, quick=False, threads=None, method="propagator", progress=T
     run.timed("multipliers over speed", _speed_multipliers, run)
     _k_sweep(run)
     run.timed("responses and multipliers over K", _k_responses_and_multipliers, run)
+    branches.section(run)
     _adhesion(run)
     run.timed("dynamic factor", _dynamic_factor, run, speeds)
     _differences(run)
