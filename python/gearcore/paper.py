@@ -18,7 +18,7 @@ from .progress import progress_callback
 from .sweep import bifurcation
 from .simulate import simulate
 from .system import Adhesion
-from . import paper_continuation as branches
+from . import paper_census, paper_continuation as branches, paper_responses
 from .classify import (CHAOS_THRESHOLD, class_of, classes_of, floquet_classes,  # noqa: F401
                        regime_table)
 
@@ -310,7 +310,6 @@ def _speed_sweep(run):
     sp = run.sweep("speed sweep", run.system, "rpm", speeds, "speed sweep (paper fit)", floquet=True)
     _save(run.out, "speed_sweep", sp)
     rep.h(2, "Pinion speed 500-3000 rpm (Figs. 6, 7, 17)")
-    run.results["speed_sweep"] = sp
     _figure(run, branches.overlay(run, plot_bifurcation(sp), sp), "fig06_bifurcation_speed.png",
             "Fig. 6: bifurcation diagram, w3 at mesh phase 0 over the pinion speed." + branches.caption(run, "rpm"),
             "pinion speed (rpm)")
@@ -562,10 +561,12 @@ def reproduce(out, *, quick=False, threads=None, method="propagator", progress=T
     speeds, classes = _speed_sweep(run)
     _computed_speed_sweep(run, speeds)
     run.timed("responses over speed", _speed_responses, run, speeds, classes)
+    run.timed("responses of the sweep's classes", paper_responses.section, run)
     run.timed("multipliers over speed", _speed_multipliers, run)
     _k_sweep(run)
     run.timed("responses and multipliers over K", _k_responses_and_multipliers, run)
     branches.section(run)
+    paper_census.section(run)
     _adhesion(run)
     run.timed("dynamic factor", _dynamic_factor, run, speeds)
     _differences(run)

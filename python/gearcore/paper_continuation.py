@@ -22,9 +22,6 @@ from .plot_continuation import plot_continuation
 
 __all__ = ["branch_segments", "coverage", "paper_transitions", "special_rows"]
 
-_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown",
-           "tab:pink", "tab:olive", "tab:cyan", "tab:gray")
-
 
 def _seed_indices(sweep, seeds):
     """Sweep points nearest to ``seeds`` evenly spaced targets where Newton found the orbit."""
@@ -216,6 +213,7 @@ def paper_transitions(intervals):
 
 def _branch_lines(ax, segments, unit):
     """Draw each segment by plot_continuation into ``ax`` in its own colour; legend rebuilt."""
+    import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
 
     title, xl, yl = ax.get_title(), ax.get_xlabel(), ax.get_ylabel()
@@ -224,8 +222,10 @@ def _branch_lines(ax, segments, unit):
                Line2D([], [], color="k", ls="-", label="branch stable (w3 max / min)"),
                Line2D([], [], color="k", ls="--", label="branch unstable")]
     kinds = set()
+    far = [np.inf, -np.inf]
+    colors = plt.get_cmap("tab20").colors
     for k, (seed, r) in enumerate(segments):
-        c = _COLORS[k % len(_COLORS)]
+        c = colors[(2 * k) % 20 + (2 * k // 20) % 2]
         before = len(ax.lines)
         plot_continuation(r, ax=ax, label=False)
         for line in ax.lines[before:]:
@@ -234,15 +234,23 @@ def _branch_lines(ax, segments, unit):
                 line.set_linewidth(0.9)
         handles.append(Line2D([], [], color=c, label=f"branch {k + 1} (seed {seed:g} {unit})"))
         kinds |= {s.kind for s in r.special}
-        ok = np.isfinite(r.w3_max) & np.isfinite(r.w3_min)
-        if ok.any():
-            ylim = [min(ylim[0], r.w3_min[ok].min()), max(ylim[1], r.w3_max[ok].max())]
+        ext = np.concatenate([r.w3_min, r.w3_max])
+        ext = ext[np.isfinite(ext)]
+        if ext.size:
+            # The axis follows the bulk of the branch; a run to large amplitude (a fold's upper
+            # part near a parametric resonance) would flatten the sweep, so it is clipped and said.
+            lo_, hi_ = np.percentile(ext, [2.0, 98.0])
+            ylim = [min(ylim[0], lo_), max(ylim[1], hi_)]
+            far[0], far[1] = min(far[0], ext.min()), max(far[1], ext.max())
     from .plot_continuation import _MARKERS
 
     handles += [Line2D([], [], ls="none", marker=_MARKERS[k][0], color=_MARKERS[k][1], label=k)
                 for k in sorted(kinds)]
     pad = 0.03 * (ylim[1] - ylim[0])
     ax.set_ylim(ylim[0] - pad, ylim[1] + pad)
+    if far[0] < ylim[0] - pad or far[1] > ylim[1] + pad:
+        ax.text(0.01, 0.01, f"branch clipped: its w3 extremes span {far[0]:.3g} to {far[1]:.3g} b",
+                transform=ax.transAxes, fontsize=7, va="bottom")
     ax.set_title(title)
     ax.set_xlabel(xl)
     ax.set_ylabel(yl.replace(" at mesh phase 0", ""))
@@ -277,6 +285,7 @@ def overlay(run, fig, sweep, *, rpm=None):
         parts = [getattr(r, key) for _, r in segs]
         arrays[key] = np.concatenate(parts) if parts else np.zeros(0)
     np.savez(os.path.join(run.out, "data", f"branch_{sweep.param}.npz"), **arrays)
+    run.results[f"sweep_{sweep.param}"] = sweep
     joins = junctions(segs, hi - lo)
     run.results[f"branch_{sweep.param}"] = dict(segments=segs, failures=failures, coverage=frac,
                                                gaps=gaps, unit=unit, lo=lo, hi=hi, junctions=joins)
