@@ -17,3 +17,16 @@ else:
     # By hand: GEARCORE_HYPOTHESIS=random pytest tests/test_properties.py (new examples, 20x more).
     settings.register_profile("random", derandomize=False, max_examples=3000, **_common)
     settings.load_profile(os.environ.get("GEARCORE_HYPOTHESIS", "ci"))
+
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def paper_quick(tmp_path_factory):
+    """One quick reproduction shared by the tests of the report's sections (tests/test_paper_*.py
+    that check the continuation, census and response sections): (out folder, summary)."""
+    from gearcore.paper import reproduce
+
+    out = tmp_path_factory.mktemp("paper_sections")
+    return out, reproduce(str(out), quick=True, progress=False)

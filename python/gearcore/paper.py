@@ -310,7 +310,7 @@ def _speed_sweep(run):
     sp = run.sweep("speed sweep", run.system, "rpm", speeds, "speed sweep (paper fit)", floquet=True)
     _save(run.out, "speed_sweep", sp)
     rep.h(2, "Pinion speed 500-3000 rpm (Figs. 6, 7, 17)")
-    _figure(run, branches.overlay(run, plot_bifurcation(sp), sp), "fig06_bifurcation_speed.png",
+    _figure(run, branches.overlay(run, sp), "fig06_bifurcation_speed.png",
             "Fig. 6: bifurcation diagram, w3 at mesh phase 0 over the pinion speed." + branches.caption(run, "rpm"),
             "pinion speed (rpm)")
     _figure(run, plot_lyapunov(sp), "fig07_lyapunov_speed.png",
@@ -410,7 +410,7 @@ def _k_sweep(run):
     rep.p(f"The paper does not say at which speed it swept K; {K_SWEEP_RPM:g} rpm is assumed: it is where its "
           "own speed sweep has the period-2 response that its K sweep reports at the nominal K = 2. k1 is kept at "
           "4.5e9 N/m and k2 = K k1.")
-    _figure(run, branches.overlay(run, plot_bifurcation(ks), ks, rpm=K_SWEEP_RPM), "fig11_bifurcation_K.png",
+    _figure(run, branches.overlay(run, ks, rpm=K_SWEEP_RPM), "fig11_bifurcation_K.png",
             "Fig. 11: bifurcation diagram over K." + branches.caption(run, "K"), "support stiffness ratio K = k2/k1")
     for plot, name, cap in ((plot_lyapunov, "fig12_lyapunov_K.png", "Fig. 12: largest Lyapunov exponent over K."),
                             (plot_floquet_max, "fig19_floquet_K.png", "Fig. 19: largest Floquet multiplier over K.")):

@@ -211,7 +211,7 @@ def paper_transitions(intervals):
             if a[2] != b[2]]
 
 
-def _branch_lines(ax, segments, unit):
+def _branch_lines(ax, segments, unit, legend=True):
     """Draw each segment by plot_continuation into ``ax`` in its own colour; legend rebuilt."""
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
@@ -232,51 +232,69 @@ def _branch_lines(ax, segments, unit):
             if line.get_marker() in ("None", None, ""):
                 line.set_color(c)
                 line.set_linewidth(0.9)
-        handles.append(Line2D([], [], color=c, label=f"branch {k + 1} (seed {seed:g} {unit})"))
+        seed_text = f"{seed:g} {unit}" if unit == "rpm" else f"{unit} = {seed:g}"
+        handles.append(Line2D([], [], color=c, label=f"branch {k + 1} (seed {seed_text})"))
         kinds |= {s.kind for s in r.special}
         ext = np.concatenate([r.w3_min, r.w3_max])
         ext = ext[np.isfinite(ext)]
         if ext.size:
-            # The axis follows the bulk of the branch; a run to large amplitude (a fold's upper
-            # part near a parametric resonance) would flatten the sweep, so it is clipped and said.
-            lo_, hi_ = np.percentile(ext, [2.0, 98.0])
-            ylim = [min(ylim[0], lo_), max(ylim[1], hi_)]
             far[0], far[1] = min(far[0], ext.min()), max(far[1], ext.max())
     from .plot_continuation import _MARKERS
 
     handles += [Line2D([], [], ls="none", marker=_MARKERS[k][0], color=_MARKERS[k][1], label=k)
                 for k in sorted(kinds)]
+    # The axis may grow by half the sweep's range on each side to show the branch; a run to large
+    # amplitude (the upper part of a fold near a parametric resonance) would flatten the sweep, so
+    # it is clipped, and the figure says so.
+    half = 0.5 * (ylim[1] - ylim[0])
+    ylim = [max(min(ylim[0], far[0]), ylim[0] - half), min(max(ylim[1], far[1]), ylim[1] + half)]
     pad = 0.03 * (ylim[1] - ylim[0])
     ax.set_ylim(ylim[0] - pad, ylim[1] + pad)
-    if far[0] < ylim[0] - pad or far[1] > ylim[1] + pad:
+    if legend and (far[0] < ylim[0] - pad or far[1] > ylim[1] + pad):
         ax.text(0.01, 0.01, f"branch clipped: its w3 extremes span {far[0]:.3g} to {far[1]:.3g} b",
                 transform=ax.transAxes, fontsize=7, va="bottom")
     ax.set_title(title)
     ax.set_xlabel(xl)
     ax.set_ylabel(yl.replace(" at mesh phase 0", ""))
-    ax.figure.set_size_inches(10.0, 5.0)
-    ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    if legend:
+        ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    elif ax.get_legend() is not None:
+        ax.get_legend().remove()
 
 
-def overlay(run, fig, sweep, *, rpm=None):
-    """Continue the period-1 branch over ``sweep``'s range, save it, and draw it on ``fig``.
+def overlay(run, sweep, *, rpm=None):
+    """Continue the period-1 branch over ``sweep``'s range, save it, and draw the bifurcation
+    diagram with the branch: the full range above, below the same with the w3 axis zoomed to the
+    bulk of the sweep's points (1st-99th percentile).
 
     Returns
     -------
     matplotlib.figure.Figure
-        ``fig``, with the branch segments drawn on its first axes.
 
     Examples
     --------
-    >>> fig = overlay(run, plot_bifurcation(sweep), sweep)  # doctest: +SKIP
+    >>> fig = overlay(run, sweep)  # doctest: +SKIP
     """
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_bifurcation
+
     t0 = time.perf_counter()
     seeds, steps = (4, 60) if run.quick else (10, 400)
     segs, failures = branch_segments(run.system, sweep, seeds=seeds, max_steps=steps, rpm=rpm)
     lo, hi = float(sweep.values.min()), float(sweep.values.max())
     frac, gaps = coverage(segs, lo, hi)
     unit = "rpm" if sweep.param == "rpm" else sweep.param
-    _branch_lines(fig.axes[0], segs, unit)
+    fig, (top, zoom) = plt.subplots(2, 1, figsize=(10.0, 8.0), sharex=True, constrained_layout=True)
+    for ax in (top, zoom):
+        plot_bifurcation(sweep, ax=ax)
+        _branch_lines(ax, segs, unit, legend=ax is top)
+    y = sweep.points("w3")[1]
+    if y.size:
+        a, c = np.percentile(y, [1.0, 99.0])
+        m = 0.15 * max(c - a, 1e-3)
+        zoom.set_ylim(a - m, c + m)
+    zoom.set_title("the same, w3 axis zoomed to the bulk of the sweep's points")
     run.timings[f"period-1 branch over {sweep.param}"] = time.perf_counter() - t0
     arrays = {"segment": np.concatenate([np.full(r.values.size, k) for k, (_, r) in enumerate(segs)]
                                         or [np.zeros(0, int)]),
