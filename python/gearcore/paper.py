@@ -18,7 +18,7 @@ from .progress import progress_callback
 from .sweep import bifurcation
 from .simulate import simulate
 from .system import Adhesion
-from . import paper_census, paper_continuation as branches, paper_responses
+from . import paper_census, paper_continuation as branches, paper_period2, paper_responses
 from .classify import (CHAOS_THRESHOLD, class_of, classes_of, floquet_classes,  # noqa: F401
                        regime_table)
 
@@ -566,6 +566,7 @@ def reproduce(out, *, quick=False, threads=None, method="propagator", progress=T
     _k_sweep(run)
     run.timed("responses and multipliers over K", _k_responses_and_multipliers, run)
     branches.section(run)
+    run.timed("period-2 branches", paper_period2.section, run)
     paper_census.section(run)
     _adhesion(run)
     run.timed("dynamic factor", _dynamic_factor, run, speeds)
