@@ -52,8 +52,9 @@ def period2_branches(segments, max_steps):
     Returns
     -------
     list of tuple
-        (period-doubling value, ContinuationResult or None, message) per distinct period
-        doubling, by value; None with the reason where the switch failed.
+        (period-doubling value, ContinuationResult or None, text) per distinct period doubling,
+        by value: the text says which side the period-2 branch runs to and whether the period
+        doubling is sub- or supercritical; None with the reason where the switch failed.
 
     Examples
     --------
@@ -68,12 +69,29 @@ def period2_branches(segments, max_steps):
                 continue
             try:
                 q = r.switch(p, max_steps=max_steps)
-                out.append((float(p.value), q, q.reason))
+                out.append((float(p.value), q, _criticality(r, p, q)))
             except (RuntimeError, ValueError) as e:
                 # No period-2 orbit next to it, or a corrector step that left the model's valid
                 # range (K <= 0): said in the table, not hidden.
                 out.append((float(p.value), None, f"{type(e).__name__}: {e}"))
     return sorted(out, key=lambda t: t[0])
+
+
+def _criticality(r, p, q):
+    """Which side of the period doubling the period-2 branch runs to, against the side where the
+    period-1 orbit is stable: the stable side means subcritical (the period-2 orbits there start
+    unstable), the other supercritical."""
+    span = abs(r.settings["stop"] - r.settings["start"])
+    away = q.values[np.abs(q.values - p.value) > 1e-4 * span]
+    side = np.sign(np.median(away - p.value)) if away.size else 0.0
+    i = p.index
+    a, b = r.values[i - 1], r.values[i]
+    where = "higher" if side > 0 else "lower"
+    if r.stable[i - 1] == r.stable[i]:
+        return f"runs to {where} values; period-1 orbit unstable on both sides"
+    stable_side = np.sign((a if r.stable[i - 1] else b) - p.value)
+    kind = "subcritical" if side == stable_side else "supercritical"
+    return f"runs to {where} values, where the period-1 orbit is {'stable' if kind == 'subcritical' else 'unstable'}: {kind}"
 
 
 def _fmt_parts(parts):
@@ -122,21 +140,19 @@ def section(run):
             # At the period doubling itself the period-2 orbit has a multiplier +1 (the pitchfork
             # of P^2): its stability and the fold test flicker there, so both are read away from it.
             near = 1e-4 * (b["hi"] - b["lo"])
-            away = np.abs(q.values - value) > near
             parts = [(a, c) for a, c in stable_parts(q.values, q.stable) if c - a > near or abs(a - value) > near]
             fold_pts = [s for s in q.points("fold") if abs(s.value - value) > near]
             folds = [s.value for s in fold_pts]
-            first = int(np.argmax(away)) if away.any() else 0
-            start = "stable (supercritical)" if q.stable[first] else "unstable (subcritical)"
+            start = msg
             rows.append((f"{value:.6g}", start, f"{q.values.min():.5g}-{q.values.max():.5g}", _fmt_parts(parts),
                          ", ".join(f"{f:.6g}" for f in folds) or "none", q.reason))
             records.append({"param": param, "period_doubling": value, "start": start, "stable_parts": parts,
                             "folds": folds, "fold_states": [s.state.tolist() for s in fold_pts],
                             "values": q.values.tolist(), "states": q.states.tolist(),
-                            "stable": q.stable.tolist(), "reason": q.reason})
+                            "stable": q.stable.tolist(), "reason": q.reason, "criticality": msg})
         rep.h(3, f"Over {'the pinion speed (rpm)' if param == 'rpm' else 'K'}")
         if rows:
-            rep.table([f"period doubling at ({b['unit']})", "period-2 branch starts", "range reached",
+            rep.table([f"period doubling at ({b['unit']})", "period-2 branch", "range reached",
                        "stable parts", "folds (away from the period doubling)", "stopped"], rows)
         else:
             rep.p("No period doubling was located on the period-1 branch.")
