@@ -114,6 +114,7 @@ def section(run):
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
 
+    from .paper import PAPER_K, PAPER_SPEED
     from .plotting import plot_bifurcation
     from .plot_continuation import plot_continuation
 
@@ -157,6 +158,15 @@ def section(run):
         else:
             rep.p("No period doubling was located on the period-1 branch.")
         good = [q for _, q, _ in found if q is not None]
+        stable_all = [part for r in records if r["param"] == param for part in r.get("stable_parts", [])]
+        lines = []
+        for lo, hi, want in (PAPER_SPEED if param == "rpm" else PAPER_K):
+            if want == "P2":
+                hit = [(max(a, lo), min(c, hi)) for a, c in stable_all if c > lo and a < hi]
+                lines.append(f"{lo:g}-{hi:g}: " + (_fmt_parts(hit) if hit else "none"))
+        if lines:
+            rep.p("The paper's period-2 intervals and where in them these branches have stable period-2 orbits "
+                  "(coexisting with whatever the sweep follows; not agreement): " + "; ".join(lines) + ".")
         if param == "rpm" and good:
             sweep = run.results["sweep_rpm"]
             fig, ax = plt.subplots(figsize=(10.0, 5.0), constrained_layout=True)
@@ -182,7 +192,9 @@ def section(run):
             rep.fig(fig, "fig_period2_branches_speed.png",
                     "The period-2 branches switched onto at the period doublings of the period-1 branch (black: "
                     "max and min of w3 over the two periods, stable solid, unstable dashed), over the sweep's "
-                    "points and the period-1 segments (coloured), zoomed to the speeds they reach.")
+                    "points and the period-1 segments (coloured), zoomed to the speeds they reach. Each stops at "
+                    "its step limit or at the end of the interval of the period-1 segment it was switched "
+                    "from (the table says which).")
         np.savez(os.path.join(run.out, "data", f"period2_{param}.npz"),
                  period_doubling=np.array([v for v, q, _ in found if q is not None]),
                  branch=np.concatenate([np.full(q.values.size, k) for k, q in enumerate(good)] or [np.zeros(0, int)]),
