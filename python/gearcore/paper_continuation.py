@@ -383,7 +383,8 @@ def section(run):
                           f"{r.reason})" for k, (s, r) in enumerate(b["segments"], 1)) + ". Where two segments "
               "meet, their orbits " + (", ".join(f"{'agree' if same else 'differ'} at {v:.5g}"
                                                  for v, same in b["junctions"]) or "never meet")
-              + " (differ: two coexisting period-1 orbits, so the segments are separate branches there).")
+              + (" (differ: two coexisting period-1 orbits, so the segments are separate branches there)"
+                 if any(not same for _, same in b["junctions"]) else "") + ".")
         rep.table(["segment", "kind", "detail", f"value ({b['unit']})", "critical multiplier"],
                   [(k, kind, det or "-", f"{val:.6g}", _critical(kind, mu)) for k, kind, det, val, mu, _ in rows])
         rep.table(["paper's transition", f"at ({b['unit']})", "branch covers it",

@@ -163,7 +163,10 @@ def section(run):
         for lo, hi, want in (PAPER_SPEED if param == "rpm" else PAPER_K):
             if want == "P2":
                 hit = [(max(a, lo), min(c, hi)) for a, c in stable_all if c > lo and a < hi]
-                lines.append(f"{lo:g}-{hi:g}: " + (_fmt_parts(hit) if hit else "none"))
+                folds = [f for r in records if r["param"] == param for f in r.get("folds", [])]
+                near = min(folds, key=lambda f: abs(f - lo)) if folds else None
+                lines.append(f"{lo:g}-{hi:g}: " + (_fmt_parts(hit) if hit else "none")
+                             + (f" (the period-2 fold nearest its start: {near:.6g})" if near is not None else ""))
         if lines:
             rep.p("The paper's period-2 intervals and where in them these branches have stable period-2 orbits "
                   "(coexisting with whatever the sweep follows; not agreement): " + "; ".join(lines) + ".")
