@@ -247,6 +247,21 @@ def test_a_corrector_that_fails_stops_the_branch_with_a_reason():
     np.testing.assert_array_equal(limited.values, r.values[:4])
 
 
+def test_a_trial_point_outside_the_model_domain_halves_the_step():
+    # Damping continued down to c33 = 0, the edge of its domain: the central difference for dF/dp
+    # and the predictor step past the edge ask for c33 < 0, which Model rejects. Such a trial point
+    # fails like a solver failure (the step is halved), so the branch runs to the edge and follows
+    # the closed form there, instead of the ValueError ending the run.
+    m = Model(dof=1, backlash=False, c33=0.05, Ea=0.1, Omega=0.6)
+    r = continuation(m, "c33", 0.05, 0.0)
+    c = r.values
+    W = 0.6
+    np.testing.assert_allclose(np.hypot(r.states[:, 0], r.states[:, 1] / W),
+                               0.1 * W**2 / np.hypot(1 - W**2, c * W), rtol=1e-8)
+    assert c.min() >= 0.0 and c.min() < 1e-3
+    assert r.reason
+
+
 @pytest.mark.parametrize("kwargs, name", [
     (dict(param=3), "param"),
     (dict(param="nope"), "param"),

@@ -33,6 +33,11 @@ def _sorted_eigvals(M, imag_tol):
     return mu[np.lexsort((-mu.imag, -mu.real, -np.abs(mu)))]
 
 
+class _OutsideDomain(RuntimeError):
+    """A trial parameter the model rejects (e.g. K <= 0): a failed trial point, like a solver
+    failure, so the step is halved instead of the ValueError ending the branch."""
+
+
 class _Problem:
     """F(z) = P^n(x; p) - x with z = (x, u), p = origin + scale * u, and its Jacobian."""
 
@@ -45,7 +50,10 @@ class _Problem:
         return self.origin + self.scale * z[-1]
 
     def model(self, p):
-        return self.build(float(p))
+        try:
+            return self.build(float(p))
+        except ValueError as e:   # start and stop were validated: only a trial point gets here
+            raise _OutsideDomain(str(e)) from None
 
     def image(self, model, x):
         r = simulate(model, transient=0, periods=self.n, samples_per_period=1, y0=x,
