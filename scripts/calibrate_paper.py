@@ -5,11 +5,16 @@
 # paper's 10-rpm grid (up-sweeps and fresh starts, long transients) with +-5 % robustness.
 """Usage:
   search:  .venv/bin/python scripts/calibrate_paper.py search [--maxiter N] [--popsize P] [--budget S]
+  local:   .venv/bin/python scripts/calibrate_paper.py search --around '{JSON set}' --width 0.2 --step 25
+  rescore: .venv/bin/python scripts/calibrate_paper.py confirm --candidates de-local --phase rescore \
+               --step 25 --transient 3000 --starts up --top 8
   confirm: .venv/bin/python scripts/calibrate_paper.py confirm [--top N] [--robust] [--budget S]
 
 ``search`` appends every evaluated set (values, agreement overall and per class, grid, transient,
-sweep start) to docs/data/calibration_paper_de.json; ``confirm`` reads the best sets from it and
-appends their 10-rpm results (phase "confirm" / "robust") to the same file. The ranges and their
+sweep start) to docs/data/calibration_paper_wide.json (the 9-parameter search before the motor
+power and load law were added: calibration_paper_de.json, read with ``--out``); ``confirm`` reads
+the best sets of a phase from it and appends their results (by default on the 10-rpm grid, phase
+"confirm" / "robust") to the same file. The ranges and their
 reasons are in RANGES below and in python/gearcore/presets/paper.toml.
 """
 
@@ -56,14 +61,31 @@ RANGES = {
     "mesh.backlash": (5e-5, 3e-4, True, "half backlash b (m): 0.1-0.6 mm total, DIN 3967 for module 8"),
     "mesh.te_amplitude": (5e-6, 4e-5, True, "transmission-error amplitude (m): 5-40 um, ISO 1328 grades 4-9"),
     "mesh.stiffness": (0, 1, None, "0: the paper's eq. (24) fit, 1: the computed (potential energy) stiffness"),
+    # The mean load: the paper runs the motor "at rated power" but gives no power. Together with the
+    # mean stiffness it sets the static mesh deflection Fm / km, and the bands' width follows the
+    # ratio of the TE amplitude to it.
+    "motor.power": (5e5, 1.6e6, True,
+                    "rated traction-motor power (W): 0.5-1.6 MW per axle, from older 4-axle freight "
+                    "locomotives to modern 1.2-1.6 MW axle-hung and frame-mounted motors"),
+    "motor.law": (0, 1, None,
+                  "0: constant power over speed (T1 = P / w, the motor's characteristic above base speed); "
+                  "1: the rated torque P / w_rated at every speed (the paper's eq. 4 carries one constant Pm)"),
 }
 STIFFNESS = ("paper_fit", "computed")
-# The preset shipped before this search (0.48 up-sweep on the 10-rpm grid), for comparison.
-PRESET = {"gear.mass_factor": 1.0, "gear.inertia_factor": 1.0, "pinion.extra_inertia": 8.13,
-          "pinion.extra_mass": 325.0, "gear.extra_mass": 421.0, "gear.extra_inertia": 0.0,
-          "mesh.backlash": 1.58e-4, "mesh.te_amplitude": 2.9e-5, "mesh.stiffness": 0}
+# Values of the parameters added in the widened search, for sets recorded before them.
+DEFAULTS = {"motor.power": 1.225e6, "motor.law": 0}
+# The computed stiffness depends on the load (tooth deflection sets the extended contact): it is
+# recomputed for the load, with the power rounded to this step (W) so that a search reuses it.
+POWER_STEP = 25e3
+# The preset shipped before the widened search (0.510 up-sweep, 0.486 fresh on the 10-rpm grid).
+PRESET = {"gear.mass_factor": 0.481, "gear.inertia_factor": 0.605, "pinion.extra_inertia": 6.54,
+          "pinion.extra_mass": 305.7, "gear.extra_mass": 285.7, "gear.extra_inertia": 61.6,
+          "mesh.backlash": 8.31e-5, "mesh.te_amplitude": 3.55e-5, "mesh.stiffness": 0,
+          "motor.power": 1.225e6, "motor.law": 0}
 NAMES = list(RANGES)
-OUT = os.path.join(os.path.dirname(__file__), "..", "docs", "data", "calibration_paper_de.json")
+# The widened search (motor power and load law added) records here; calibration_paper_de.json holds
+# the earlier 9-parameter search.
+OUT = os.path.join(os.path.dirname(__file__), "..", "docs", "data", "calibration_paper_wide.json")
 
 
 def base_data():
@@ -74,24 +96,41 @@ def base_data():
 _DRIVES = {}
 
 
-def drive(stiffness):
-    """The preset's drive with the given stiffness option (cached: the computed one takes seconds)."""
-    if stiffness not in _DRIVES:
+def power_of(values):
+    """The motor power (W) of a set, rounded as the drive cache needs it."""
+    return round(values.get("motor.power", DEFAULTS["motor.power"]) / POWER_STEP) * POWER_STEP
+
+
+def drive(stiffness, power):
+    """The preset's drive with the given stiffness option and motor power (cached: the computed
+    stiffness takes a second or more)."""
+    key = (stiffness, power if stiffness == "computed" else None)
+    if key not in _DRIVES:
         data = base_data()
         data["mesh"]["stiffness"] = stiffness
+        data["motor"].pop("torque", None)
+        data["motor"]["power"] = power
         for sec in ("pinion", "gear"):
             data[sec]["extra_mass"] = data[sec]["extra_inertia"] = 0.0
             data[sec].pop("mass_factor", None)
             data[sec].pop("inertia_factor", None)
-        _DRIVES[stiffness] = drive_from_dict(data)
-    return _DRIVES[stiffness]
+        _DRIVES[key] = drive_from_dict(data)
+    return _DRIVES[key]
+
+
+def motor_of(values, rated_speed_rpm):
+    """{"motor_power": W} or {"motor_torque": N m} of a set: its power and load law."""
+    power = power_of(values)
+    if int(round(values.get("motor.law", DEFAULTS["motor.law"]))) == 0:
+        return {"motor_power": power, "motor_torque": None}
+    return {"motor_power": None, "motor_torque": power / (2.0 * math.pi * rated_speed_rpm / 60.0)}
 
 
 def system_of(values):
     """The GearSystem for a parameter set (dict name -> value), bodies from the preset's geometry."""
-    d = drive(STIFFNESS[int(round(values["mesh.stiffness"]))])
+    d = drive(STIFFNESS[int(round(values["mesh.stiffness"]))], power_of(values))
     p, g = d.pinion, d.gear
-    return d.system.replace(
+    return d.system.replace(**motor_of(values, d.data["motor"]["rated_speed_rpm"]),
         m1=p.mass + values["pinion.extra_mass"],
         I1=p.polar_inertia + values["pinion.extra_inertia"],
         m2=g.mass * values["gear.mass_factor"] + values["gear.extra_mass"],
@@ -156,7 +195,7 @@ def search(args):
     if args.around:
         # A second, local stage: +-width (relative) around a confirmed set, kept in the ranges, the
         # stiffness option fixed at that set's.
-        c = json.loads(args.around)
+        c = {**DEFAULTS, **json.loads(args.around)}
         for n, (lo, hi, log, why) in RANGES.items():
             if log is None:
                 ranges[n] = (c[n], c[n], None, why)
@@ -197,16 +236,17 @@ def search(args):
 
 
 def confirm(args):
-    speeds = np.arange(500.0, 3000.0 + 1e-9, 10.0)
+    speeds = np.arange(500.0, 3000.0 + 1e-9, args.step)
     results = load(args.out)
     t0 = time.perf_counter()
     cands = sorted((r for r in results if r["phase"] == args.candidates), key=lambda r: -r["agreement"])
     seen, picked = set(), []
     for r in cands[:0] if args.top <= 0 else cands:
-        key = tuple(round(v, 6) for v in r["values"].values())
+        values = {**DEFAULTS, **r["values"]}
+        key = tuple(round(values[n], 6) for n in NAMES)
         if key not in seen:
             seen.add(key)
-            picked.append(r["values"])
+            picked.append(values)
         if len(picked) == args.top:
             break
 
@@ -218,7 +258,7 @@ def confirm(args):
                                            args.lyapunov_periods)
         f, rpm = coupled_modes(s)
         rec = {"values": values, "agreement": overall, "per_class": per, "failed_or_diverged": bad,
-               "phase": phase, "grid_rpm": [500.0, 3000.0, 10.0], "transient": args.transient,
+               "phase": phase, "grid_rpm": [500.0, 3000.0, args.step], "transient": args.transient,
                "samples": args.poincare, "start": start, "classes": classes,
                "modes_hz": list(f), "mode_rpm": list(rpm), "te_over_static_deflection": te_ratio(s)}
         rec.update(extra or {})
@@ -233,7 +273,7 @@ def confirm(args):
     scores = []
     for i, values in enumerate(picked):
         print("set", i, json.dumps(values), flush=True)
-        got = [run(values, "confirm", start, {"rank": i}) for start in args.starts.split(",")]
+        got = [run(values, args.phase, start, {"rank": i}) for start in args.starts.split(",")]
         scores.append(min((g for g in got if g is not None), default=-1.0))
     if args.robust and picked:
         # The set whose worse confirmed agreement (up-sweep or fresh) is best.
@@ -251,7 +291,9 @@ def confirm(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("mode", choices=("search", "confirm"))
-    ap.add_argument("--step", type=float, default=50.0, help="search speed grid step (rpm)")
+    ap.add_argument("--step", type=float, default=None, help="speed grid step (rpm; search 50, confirm 10)")
+    ap.add_argument("--phase", default="confirm",
+                    help="confirm: the phase name recorded (e.g. 'rescore' for a finer search-stage re-scoring)")
     ap.add_argument("--transient", type=int, default=None, help="mesh periods (search 800, confirm 6000)")
     ap.add_argument("--poincare", type=int, default=None, help="Poincare samples (search 32, confirm 64)")
     ap.add_argument("--lyapunov-periods", type=int, default=None, help="search 100, confirm 500")
@@ -270,6 +312,8 @@ def main():
     ap.add_argument("--robust-start", default="up")
     ap.add_argument("--out", default=OUT)
     args = ap.parse_args()
+    if args.step is None:
+        args.step = 50.0 if args.mode == "search" else 10.0
     if args.transient is None:
         args.transient = 800 if args.mode == "search" else 6000
     if args.poincare is None:
