@@ -114,7 +114,16 @@ def drive(stiffness, power):
             data[sec]["extra_mass"] = data[sec]["extra_inertia"] = 0.0
             data[sec].pop("mass_factor", None)
             data[sec].pop("inertia_factor", None)
-        _DRIVES[key] = drive_from_dict(data)
+        try:
+            _DRIVES[key] = drive_from_dict(data)
+        except ValueError as e:
+            # At a few loads (1525 and 1550 kW) a contact change falls so close to a piece's end
+            # that the Chebyshev series of the computed stiffness does not converge; the 720-point
+            # table (the same stiffness, linearly interpolated) stands in for it there.
+            if stiffness != "computed" or "max_degree" not in str(e):
+                raise
+            data["mesh"]["waveform"] = "table"
+            _DRIVES[key] = drive_from_dict(data)
     return _DRIVES[key]
 
 
