@@ -50,6 +50,8 @@ MULTIPLIER_K = (3.0, 4.7, 5.4, 5.9)               # Fig. 20
 # The paper does not say at which speed it swept K; 1150 rpm is where its own speed sweep has the
 # period-2 response its K sweep reports at the nominal K = 2 (an assumption, stated in the report).
 K_SWEEP_RPM = 1150.0
+# The two mesh-stiffness options of the preset, as the report names them.
+_STIFFNESS_NAME = {"paper_fit": "paper fit", "computed": "computed stiffness"}
 ADHESION_RPM = 1500.0                              # the rated speed (conclusion 1)
 
 
@@ -271,7 +273,8 @@ def _drive_section(run):
         ("pinion mass m1 (kg)", f"{system.m1:.2f}"), ("gear mass m2 (kg)", f"{system.m2:.1f}"),
         ("pinion inertia I1 (kg m^2)", f"{system.I1:.4f}"), ("gear inertia I2 (kg m^2)", f"{system.I2:.2f}"),
         ("equivalent mass me (kg)", f"{system.equivalent_mass:.3f}"),
-        ("mean mesh stiffness, paper fit (N/m)", f"{system.mean_mesh_stiffness:.4g}"),
+        (f"mean mesh stiffness, {_STIFFNESS_NAME[run.drive.data['mesh']['stiffness']]} (N/m)",
+         f"{system.mean_mesh_stiffness:.4g}"),
         ("natural frequency wn (rad/s)", f"{system.natural_frequency:.1f}"),
         ("Omega at 500 / 3000 rpm", f"{system.Omega(500):.4f} / {system.Omega(3000):.4f}"),
         ("static deflection / b at 1500 rpm (Pm)", f"{system.model(1500).Pm:.3f}"),
@@ -289,7 +292,7 @@ def _mesh_stiffness_section(run):
     rep.fig(plot_mesh_stiffness(ms), "fig05_mesh_stiffness.png",
             "Fig. 5: mesh stiffness by the potential energy method at the rated load, beside the paper's "
             "eq. (24) fit read in the normalised phase (gearcore errata item 11).")
-    fit = presets.paper_drive().system.mesh_stiffness
+    fit = presets.paper_drive("paper_fit").system.mesh_stiffness
     rep.p(f"Computed: mean {ms.mean:.4g} N/m, max {ms.max:.4g}, min {ms.min:.4g} at {drive.pair.nominal_load:.4g} N; "
           f"the paper's fit: mean {fit.mean:.4g}, max {fit.max:.4g}, min {fit.min:.4g} N/m. The computed "
           f"stiffness is {ms.mean / fit.mean:.2f} times the fit: every term of the energy method scales with "
@@ -305,7 +308,8 @@ def _speed_sweep(run):
 
     rep = run.rep
     speeds = np.arange(500.0, 3000.0 + 1e-9, run.st.speed_step)
-    sp = run.sweep("speed sweep", run.system, "rpm", speeds, "speed sweep (paper fit)", floquet=True)
+    sp = run.sweep("speed sweep", run.system, "rpm", speeds,
+                   f"speed sweep ({_STIFFNESS_NAME[run.drive.data['mesh']['stiffness']]})", floquet=True)
     _save(run.out, "speed_sweep", sp)
     rep.h(2, "Pinion speed 500-3000 rpm (Figs. 6, 7, 17)")
     _figure(run, plot_bifurcation(sp), "fig06_bifurcation_speed.png",
@@ -330,21 +334,26 @@ def _speed_sweep(run):
 
 
 def _computed_speed_sweep(run, speeds):
-    """Fig. 6 again with the computed (potential-energy) stiffness, and its regime table."""
+    """Fig. 6 again with the preset's other stiffness option (the computed one when the preset
+    uses the paper's fit, the fit when it uses the computed one), and its regime table."""
     from .plotting import plot_bifurcation
 
     # The computed stiffness enters the dynamics as Chebyshev pieces between the contact changes
     # (the preset's waveform): smooth pieces keep the explicit integrator's steps long.
-    computed = presets.paper_drive("computed")
-    spc = run.sweep("speed sweep, computed stiffness", computed.system, "rpm", speeds,
-                    "speed sweep (computed k)")
-    _save(run.out, "speed_sweep_computed", spc)
-    _figure(run, plot_bifurcation(spc), "fig06b_bifurcation_speed_computed.png",
-            "Fig. 6 with the computed mesh stiffness (potential energy method, as Chebyshev pieces "
-            "between the contact changes) instead of the paper's fit.", "pinion speed (rpm)")
-    c_rows, c_agree = _regime_block(run.rep, "Regime table: speed, computed mesh stiffness", "rpm", speeds,
+    other = "paper_fit" if run.drive.data["mesh"]["stiffness"] == "computed" else "computed"
+    name = _STIFFNESS_NAME[other]
+    spc = run.sweep(f"speed sweep, {name}", presets.paper_drive(other).system, "rpm", speeds,
+                    f"speed sweep ({name})")
+    _save(run.out, f"speed_sweep_{other}", spc)
+    _figure(run, plot_bifurcation(spc), f"fig06b_bifurcation_speed_{other}.png",
+            {"computed": "Fig. 6 with the computed mesh stiffness (potential energy method, as Chebyshev "
+                         "pieces between the contact changes) instead of the paper's fit.",
+             "paper_fit": "Fig. 6 with the paper's eq. (24) stiffness fit instead of the computed "
+                          "stiffness of the preset."}[other], "pinion speed (rpm)")
+    title = "computed mesh stiffness" if other == "computed" else "the paper's fit"
+    c_rows, c_agree = _regime_block(run.rep, f"Regime table: speed, {title}", "rpm", speeds,
                                     classes_of(spc), PAPER_SPEED)
-    run.summary["speed_computed"] = {"agreement": c_agree, "rows": c_rows}
+    run.summary[f"speed_{other}"] = {"agreement": c_agree, "rows": c_rows}
 
 
 def _response(run, model):
@@ -527,7 +536,7 @@ def reproduce(out, *, quick=False, threads=None, method="propagator", progress=T
     and the arrays behind every figure and table in ``out/data/*.npz``. ``quick=True`` runs the
     whole pipeline on coarse grids (under a minute on two cores; for tests); the default
     resolution is the paper's (10 rpm, dK = 0.05). The drive is :func:`gearcore.presets.paper`;
-    the speed sweep also runs with the computed (potential-energy) mesh stiffness.
+    the speed sweep also runs with the preset's other stiffness option (computed or the paper's fit).
 
     Returns
     -------
