@@ -248,7 +248,9 @@ def confirm(args):
     speeds = np.arange(500.0, 3000.0 + 1e-9, args.step)
     results = load(args.out)
     t0 = time.perf_counter()
-    cands = sorted((r for r in results if r["phase"] == args.candidates), key=lambda r: -r["agreement"])
+    cands = sorted((r for r in results if r["phase"] == args.candidates and
+                    (args.stiffness is None or STIFFNESS[int(round(r["values"]["mesh.stiffness"]))] == args.stiffness)),
+                   key=lambda r: -r["agreement"])
     seen, picked = set(), []
     for r in cands[:0] if args.top <= 0 else cands:
         values = {**DEFAULTS, **r["values"]}
@@ -316,6 +318,7 @@ def main():
     ap.add_argument("--around", default=None, help="JSON set: search +-width around it (local stage)")
     ap.add_argument("--width", type=float, default=0.2)
     ap.add_argument("--starts", default="up,fresh")
+    ap.add_argument("--stiffness", choices=STIFFNESS, default=None, help="confirm: only sets with this stiffness option")
     ap.add_argument("--include-preset", action="store_true", help="also the pre-search preset (as set 0)")
     ap.add_argument("--robust", action="store_true", help="+-5 %% of each parameter of the best set")
     ap.add_argument("--robust-start", default="up")

@@ -459,7 +459,9 @@ def _adhesion(run):
     ad = dataclasses.replace(ad, param="creep", values=creeps)
     _save(run.out, "adhesion_sweep", ad, {"load_torque": torques})
     rep.h(2, "Wheel/rail adhesion (eqs. 5-7): creep 0-0.03 at rated power")
-    rep.p(f"Rated power {run.drive.data['motor']['power'] / 1e3:g} kW at {ADHESION_RPM:g} rpm; the wheelset torque is "
+    T1 = run.system.torques(ADHESION_RPM)[0]     # the preset gives a power or a rated torque
+    rep.p(f"Motor torque {T1:.5g} N m ({T1 * run.system.pinion_speed(ADHESION_RPM) / 1e3:.4g} kW) at "
+          f"{ADHESION_RPM:g} rpm; the wheelset torque is "
           f"T2 = W R mu(s) with s_c = 0.01 (given), f_m = {adh.f_m}, k_f = {adh.k_f}, W = {adh.axle_load:.4g} N, "
           f"R = {adh.wheel_radius} m (assumed). Past the adhesion peak the torque falls with creep (slip).")
     _figure(run, plot_bifurcation(ad), "fig_adhesion_bifurcation.png",
