@@ -31,7 +31,19 @@ def test_paper_preset_builds_the_paper_drive():
     assert s.m1 == pytest.approx(body + extra["extra_mass"], rel=1e-12)
     assert s.I1 == pytest.approx(d.pinion.polar_inertia + extra["extra_inertia"], rel=1e-12)
     assert (s.k1, s.k2, s.c1, s.c2) == (4.5e9, 9e9, 500.0, 500.0)
-    assert s.mean_mesh_stiffness == pytest.approx(exact.paper_eq24_mean(), rel=1e-13)  # the paper's eq. (24)
+    # The mean stiffness is that of the option the preset declares: the energy method at the
+    # rated load (its mesh result), or the paper's eq. (24) fit; the fit option is always eq. (24).
+    declared = paper_data()["mesh"]["stiffness"]
+    assert d.data["mesh"]["stiffness"] == declared
+    if declared == "computed":
+        # The energy method's mean by a midpoint sum at 20000 phases (1e-9 off, as below).
+        mid = (np.arange(20000) + 0.5) * (2 * np.pi / 20000)
+        assert s.mean_mesh_stiffness == pytest.approx(np.mean(d.mesh.evaluate(mid)["stiffness"]), rel=1e-8)
+        assert d.mesh.load == pytest.approx(s.torques(1500.0)[0] / s.R1, rel=1e-12)
+    else:
+        assert s.mean_mesh_stiffness == pytest.approx(exact.paper_eq24_mean(), rel=1e-13)
+    fit = presets.paper("paper_fit")
+    assert fit.mean_mesh_stiffness == pytest.approx(exact.paper_eq24_mean(), rel=1e-13)  # the paper's eq. (24)
     assert d.model(1000.0).c33 == pytest.approx(0.05)
     sources = presets.paper_sources()
     assert sources["supports.k1"][1] == "GIVEN" and sources["mesh.backlash"][1] == "ASSUMED"
@@ -89,7 +101,7 @@ def test_webbed_blank_factors_scale_the_disc_body():
         (lambda d: d["pinion"].update(inertia_factor=1.2), r"\[pinion\] inertia_factor"),
         (lambda d: d["mesh"].update(stiffness="magic"), r"\[mesh\] stiffness"),
         (lambda d: d["mesh"].update(extended_contact=1), r"\[mesh\] extended_contact"),
-        (lambda d: d["motor"].update(torque=5000.0), r"\[motor\]"),
+        (lambda d: d["motor"].update(power=1.0e6, torque=5000.0), r"\[motor\]"),
         (lambda d: d["drive"].update(dof=2), "dof"),
         (lambda d: d.update(adhesion={"creep": 0.5}), "creep"),
     ],

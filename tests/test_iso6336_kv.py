@@ -11,8 +11,8 @@ from gearcore.iso6336_kv import iso1328_deviations, iso6336_dynamic_factor
 
 def _hand(n1, grade=7):
     """ISO 6336-1 method B Kv for the paper's pair: z 23/120, m 8 mm, b 140 mm, alpha 20 deg,
-    x = 0, ha* = 1, c* = 0.25, E = 209 GPa, driven by 1225 kW, reduced mass from the preset's
-    inertias. Every step by hand."""
+    x = 0, ha* = 1, c* = 0.25, E = 209 GPa, driven by the preset's motor torque at n1, reduced
+    mass from the preset's inertias. Every step by hand."""
     system = gearcore.presets.paper()
     z1, z2, m, b = 23, 120, 8.0, 140.0                    # mm
     alpha = math.radians(20.0)
@@ -21,8 +21,8 @@ def _hand(n1, grade=7):
     ra1, ra2 = r1 + m, r2 + m
     a = r1 + r2
     eps = (math.sqrt(ra1**2 - rb1**2) + math.sqrt(ra2**2 - rb2**2) - a * math.sin(alpha)) / (math.pi * m * math.cos(alpha))
-    # Load: T1 = P / w1, F_t at the reference circle.
-    T1 = 1.225e6 / (2 * math.pi * n1 / 60)
+    # Load: the preset's T1 at n1 (a rated torque, or P / w1 for a power), F_t at the reference circle.
+    T1 = system.torques(n1)[0]
     w = T1 / (r1 * 1e-3) / b                               # F_t / b, N/mm (K_A = 1)
     # Stiffness (ISO 6336-1 section 9, method B).
     q = 0.04723 + 0.15551 / z1 + 0.25791 / z2
@@ -65,7 +65,7 @@ def test_hand_computation_covers_every_range():
     assert ranges == {"subcritical", "main resonance", "intermediate", "supercritical"}
 
 
-_SPEEDS = [300.0, 800.0, 1300.0, 1700.0, 2500.0, 4000.0, 6500.0]
+_SPEEDS = [300.0, 800.0, 1150.0, 1300.0, 1700.0, 2500.0, 4000.0, 6500.0]
 
 
 @pytest.mark.parametrize("n1", _SPEEDS)

@@ -7,9 +7,10 @@ import numpy as np
 from gearcore import bifurcation, presets
 from gearcore.paper import PAPER_SPEED, classes_of, regime_table
 
-# Measured for the shipped preset on this grid (0.526 with both the propagator and dop853); the
-# bound leaves one grid point of slack against platform round-off in the chaotic bands.
-MEASURED = 0.5258
+# Measured for the shipped preset (computed stiffness, widened calibration) on this grid with the
+# propagator: 0.639 (62 of 97 points); the bound leaves one grid point of slack against platform
+# round-off in the chaotic bands.
+MEASURED = 0.6392
 SLACK = 1.0 / 101
 
 
