@@ -91,12 +91,12 @@ def test_cli_numbers_equal_the_library_and_the_printed_summary(tmp_path, capsys)
     # summary states their mean, min and max; the simulate command's response is the API's.
     from gearcore import simulate
     from gearcore.config import load_drive
-    from gearcore.gear import mesh_stiffness, paper_pair
+    from gearcore.gear import mesh_stiffness
 
     assert main(["stiffness", "paper", "--points", "90", "--out", str(tmp_path / "k")]) == 0
     line = capsys.readouterr().out
     data = np.load(tmp_path / "k" / "mesh_stiffness.npz")
-    pair = paper_pair()
+    pair = gearcore.presets.paper_drive().pair      # the preset's pair, at the load its motor sets
     api = mesh_stiffness(pair, load=pair.nominal_load, points=90)
     np.testing.assert_array_equal(data["stiffness"], api.stiffness)
     np.testing.assert_array_equal(data["phase"], api.phase)

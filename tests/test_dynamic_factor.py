@@ -35,7 +35,7 @@ def test_unexcited_drive_has_kv_one(dof, start):
 
 
 def test_static_load_is_required():
-    system = dataclasses.replace(gearcore.presets.paper(), motor_power=0.0)
+    system = dataclasses.replace(gearcore.presets.paper(), motor_power=0.0, motor_torque=None)
     with pytest.raises(ValueError, match="no load"):
         gearcore.dynamic_factor(system, [1000.0])
     with pytest.raises(ValueError, match="rpm"):

@@ -122,7 +122,10 @@ def test_drive_files_and_presets_select_the_representation():
     assert presets.paper_drive("computed", waveform="table").system.mesh_stiffness.kind == "table"
     four = presets.paper_drive("computed", harmonics=24).system.mesh_stiffness
     assert four.kind == "fourier" and four.params["cos"].size == 24
-    assert presets.paper_drive().system.mesh_stiffness.kind == "paper_fit"
+    assert presets.paper_drive("paper_fit").system.mesh_stiffness.kind == "paper_fit"
+    # The preset's own choice: the computed stiffness enters as its file's waveform (chebyshev).
+    declared = presets.paper_drive().data["mesh"]["stiffness"]
+    assert presets.paper_drive().system.mesh_stiffness.kind == {"paper_fit": "paper_fit", "computed": "chebyshev"}[declared]
     with pytest.raises(ValueError, match=r"\[mesh\] waveform"):
         presets.paper_drive("computed", waveform="spline")
     with pytest.raises(ValueError, match=r"\[mesh\] harmonics"):

@@ -28,6 +28,7 @@ def paper_before():
     data["pinion"].update(extra_mass=325.0, extra_inertia=8.13)
     data["gear"].update(extra_mass=421.0, extra_inertia=0.0, mass_factor=1.0, inertia_factor=1.0)
     data["mesh"].update(backlash=1.58e-4, te_amplitude=2.9e-5, stiffness="paper_fit")
+    data["motor"] = {"power": 1.225e6, "rated_speed_rpm": 1500.0}
     return drive_from_dict(data).system
 
 
