@@ -77,7 +77,7 @@ def iso6336_dynamic_factor(system, pair, rpm, *, accuracy_grade=7, f_pb=None, f_
     rpm : float or array
         Pinion speeds n1 (min^-1).
     accuracy_grade : int
-        ISO 1328-1 grade assumed for the default f_pb and f_fa (7: the paper preset's 29 um
+        ISO 1328-1 grade assumed for the default f_pb and f_fa (7: the paper preset's 19 um
         transmission error is typical of grades 7-8).
     f_pb, f_fa : float, optional
         Transverse base pitch deviation and profile form deviation (um); default: the ISO 1328-1

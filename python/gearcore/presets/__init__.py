@@ -29,7 +29,7 @@ def paper_file():
 def paper_drive(stiffness=None, harmonics=None, waveform=None):
     """The paper's drive as a :class:`gearcore.config.Drive`.
 
-    ``stiffness``: None keeps the file's choice (the paper's eq. 24 fit); "computed" uses the
+    ``stiffness``: None keeps the file's choice (now "computed"); "computed" uses the
     potential-energy mesh stiffness of the pair at the rated load; "paper_fit" the fit.
     ``waveform``: for "computed", how it enters the model: None keeps the file's choice
     ("chebyshev": a Chebyshev series on each smooth piece between the contact changes, as fast
