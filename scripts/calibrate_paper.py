@@ -102,8 +102,8 @@ def power_of(values):
 
 
 def drive(stiffness, power):
-    """The preset's drive with the given stiffness option and motor power (cached: the computed
-    stiffness takes a second or more)."""
+    """The preset's drive with the given stiffness option and motor power (cached per option and
+    rounded power: the computed stiffness depends on the load)."""
     key = (stiffness, power if stiffness == "computed" else None)
     if key not in _DRIVES:
         data = base_data()
