@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 # Benchmark of one bifurcation point of the 3-DOF gear model across implementations, side by side in
 # one run: gearcore (dop853, CVODE Adams) against scipy's solve_ivp through gearcore.reference (RK45,
-# DOP853, LSODA), and jitcode and numbalsoda where they are installed. Each implementation gets the
+# DOP853, LSODA), a numba-compiled DOP853 with compiled event location, and jitcode and numbalsoda,
+# each where it is installed (optional: skipped and reported when absent). Each implementation gets the
 # loosest tolerance that puts its Poincare samples within 1e-8 of a tight reference. Writes the table
 # to BENCHMARKS.md at the repository root with the machine, the versions and the date.
 """Compare gearcore with the alternatives on one bifurcation point.
@@ -125,6 +126,13 @@ def run_piecewise(advance, checks_per_period=64):
     return np.array(out)
 
 
+def numba_runner():
+    sys.path.insert(0, str(ROOT / "bench"))
+    import numba_dop853  # optional: needs numba
+
+    return numba_dop853.make_runner(PARAMS, CONTACT_RATIO, HIGH, LOW, TRANSIENT, PERIODS)
+
+
 def numbalsoda_runner():
     import numba
     import numbalsoda
@@ -229,14 +237,17 @@ def calibrate(run, ref, repeat):
     return rtol, seconds, err
 
 
-# What the numbalsoda and jitcode rows measure, said plainly.
+# What the peer rows measure, said plainly.
 FAIR_PEERS = (
-    "The numbalsoda and jitcode rows measure those tools as driven here: a compiled right-hand side, but"
-    " the integration called piece by piece from a Python loop that locates the backlash crossings by"
-    " bisection (neither package offers event location), so each row includes thousands of Python-level"
-    " calls per point. They are not what those tools reach with the event handling compiled too (a"
-    " numba-compiled DOP853 with compiled event location would be one to two orders of magnitude faster"
-    " than these rows); that variant is not measured here.")
+    "The numba DOP853 row is the peer written as its best users would: the whole integration (scipy's"
+    " DOP853 coefficients, error norm and step control, its 7th-order dense output) compiled by numba"
+    " with the backlash crossing located on the dense output and the stiffness-jump stops inside the"
+    " compiled loop (`bench/numba_dop853.py`; compile time excluded, a few seconds once). The numbalsoda"
+    " and jitcode rows measure those tools as driven here: a compiled right-hand side, but the"
+    " integration called piece by piece from a Python loop that locates the crossings by bisection"
+    " (neither package offers event location), so each includes thousands of Python-level calls per"
+    " point: they measure that driver, not the tools' compiled speed. Every row's Poincare samples are"
+    " checked against the reference (the error column).")
 
 
 def main():
@@ -266,7 +277,11 @@ def main():
                       lambda r, method=method: reference.simulate(m, rtol=r, atol=r * 1e-2, method=method,
                                                                   **run_args).poincare, 1))
     skipped = []
-    for name, factory, what in (("numbalsoda dop853", numbalsoda_runner,
+    for name, factory, what in (("numba DOP853 (compiled events)", numba_runner,
+                                 "numba njit: scipy's DOP853 step control and dense output, the crossing"
+                                 " located on the dense output and the stiffness stops, all compiled"
+                                 " (bench/numba_dop853.py); compile time excluded"),
+                                ("numbalsoda dop853", numbalsoda_runner,
                                  "numba cfunc rhs; piecewise calls, crossings by bisection (Python loop)"),
                                 ("jitcode dop853", jitcode_runner,
                                  "generated C rhs, scipy ode dop853; piecewise calls, bisection (Python)")):
@@ -275,7 +290,7 @@ def main():
         except (Exception, SystemExit) as e:  # not installed, no compiler: reported, not fatal
             skipped.append(f"{name}: {type(e).__name__}: {e}".splitlines()[0])
             continue
-        impls.append((name, f"{what}; {version}", run, 2))
+        impls.append((name, f"{what}; {version}", run, fast_repeat if name.startswith("numba DOP853") else 2))
 
     rows = []
     for name, what, run, repeat in impls:

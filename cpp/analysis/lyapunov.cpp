@@ -14,6 +14,59 @@
 #include "gearcore/integrate/simulation.hpp"
 
 namespace gearcore {
+namespace {
+
+// Householder QR of the N x m (m <= N) column-major matrix X: X is overwritten by the thin Q with
+// R's diagonal made positive (columns of Q flipped), d receives R's diagonal before the flips.
+// H_k = I - tau_k v_k v_k^T with v_k(k) = 1 maps column k to beta_k e_k (LAPACK's convention).
+template <int N>
+void householder_qr(double* X, int m, double* d) {
+  double V[N * N], tau[N];
+  for (int k = 0; k < m; ++k) {
+    const double* x = X + k * N;
+    double s = 0.0;
+    for (int i = k + 1; i < N; ++i) s += x[i] * x[i];
+    const double a = x[k];
+    double beta = a, t = 0.0;
+    if (s == 0.0) {
+      for (int i = k + 1; i < N; ++i) V[k * N + i] = 0.0;
+    } else {
+      beta = std::sqrt(a * a + s);
+      if (a >= 0.0) beta = -beta;
+      const double inv = 1.0 / (a - beta);
+      for (int i = k + 1; i < N; ++i) V[k * N + i] = x[i] * inv;
+      t = (beta - a) / beta;
+    }
+    V[k * N + k] = 1.0;
+    tau[k] = t;
+    d[k] = beta;
+    for (int c = k + 1; c < m; ++c) {
+      double* y = X + c * N;
+      double w = y[k];
+      for (int i = k + 1; i < N; ++i) w += V[k * N + i] * y[i];
+      w *= t;
+      y[k] -= w;
+      for (int i = k + 1; i < N; ++i) y[i] -= w * V[k * N + i];
+    }
+  }
+  // Q = H_0 ... H_{m-1} [I; 0], accumulated backwards: H_k touches rows >= k, and columns < k of
+  // the partial product are still unit vectors there.
+  for (int c = 0; c < m; ++c)
+    for (int i = 0; i < N; ++i) X[c * N + i] = i == c ? 1.0 : 0.0;
+  for (int k = m - 1; k >= 0; --k)
+    for (int c = k; c < m; ++c) {
+      double* y = X + c * N;
+      double w = 0.0;
+      for (int i = k; i < N; ++i) w += V[k * N + i] * y[i];
+      w *= tau[k];
+      for (int i = k; i < N; ++i) y[i] -= w * V[k * N + i];
+    }
+  for (int c = 0; c < m; ++c)
+    if (d[c] < 0.0)
+      for (int i = 0; i < N; ++i) X[c * N + i] = -X[c * N + i];
+}
+
+}  // namespace
 
 void validate(const Model& model, const LyapunovOptions& o) {
   if (o.transient < 0) fail("transient must be a non-negative number of periods");
@@ -51,31 +104,45 @@ LyapunovResult lyapunov_from(const Model& model, const double* y, long periods, 
   std::vector<double> block_log(static_cast<size_t>(nb * m), 0.0);
   std::vector<double> block_time(static_cast<size_t>(nb), 0.0);
 
-  Eigen::MatrixXd Phi(n, m), Q(n, m);
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, m);
+  // At most 6 x 6 (dof 3). One exponent (the sweeps' lambda_1): Eigen's HouseholderQR at stack
+  // capacity (bit for bit the dynamic-size result, no allocation). Several: the hand-written
+  // fixed-size Householder QR below, which costs a fraction of Eigen's general one (that cost as
+  // much as the whole period's propagator steps when run after every period).
+  constexpr int kMax = 6;
+  if (n > kMax) fail("lyapunov: state dimension above 6");
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMax, kMax>;
+  Mat Phi(n, m), Q(n, m);
+  const Mat I = Mat::Identity(n, m);
+  Eigen::HouseholderQR<Mat> qr(n, m);
+  double diag[kMax];
   long k = 0;
   for (long j = 0; j < nren; ++j) {
     const long k1 = std::min(k + renormalize, periods);
     flow.run_to(flow.time_at(k1, 0.0));
     double* yt = flow.y_mutable() + n;
-    Phi = Eigen::Map<const Eigen::MatrixXd>(yt, n, m);
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(Phi);
-    // Thin Q; columns flipped so that R has a positive diagonal (the basis then evolves
-    // continuously instead of flipping sign at random from one renormalisation to the next).
-    Q = qr.householderQ() * I;
-    const Eigen::MatrixXd& QR = qr.matrixQR();
+    // Thin Q in place of the tangents; columns flipped so that R has a positive diagonal (the basis
+    // then evolves continuously instead of flipping sign at random from one renormalisation to the
+    // next).
+    if (m == 1) {
+      Phi = Eigen::Map<const Eigen::MatrixXd>(yt, n, m);
+      qr.compute(Phi);
+      Q = qr.householderQ() * I;
+      diag[0] = qr.matrixQR()(0, 0);
+      if (diag[0] < 0.0) Q.col(0) = -Q.col(0);
+      Eigen::Map<Eigen::MatrixXd>(yt, n, m) = Q;
+    } else {
+      if (n == 6) householder_qr<6>(yt, m, diag);
+      else householder_qr<2>(yt, m, diag);
+    }
     // Blocks cut the renormalisations into nb nearly equal runs (the first ones one longer).
     const long b = (j * nb) / nren;
     const double dt = flow.time_at(k1, 0.0) - flow.time_at(k, 0.0);
     block_time[static_cast<size_t>(b)] += dt;
     for (int i = 0; i < m; ++i) {
-      const double d = QR(i, i);
-      if (d < 0.0) Q.col(i) = -Q.col(i);
-      const double l = std::log(std::fabs(d));
+      const double l = std::log(std::fabs(diag[i]));
       sum_log[static_cast<size_t>(i)] += l;
       block_log[static_cast<size_t>(b * m + i)] += l;
     }
-    Eigen::Map<Eigen::MatrixXd>(yt, n, m) = Q;
     flow.restart_here();
     const double t = flow.time_at(k1, 0.0);
     r.running_time.push_back(t);

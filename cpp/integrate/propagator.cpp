@@ -74,6 +74,7 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
   const double Om = model.params().Omega;
   P.E.assign(static_cast<size_t>(3) * M * ne, 0.0);
   P.C.assign(static_cast<size_t>(3) * M * (D + 1) * ne, 0.0);
+  P.CI.assign(P.C.size(), 0.0);
   P.W.assign(static_cast<size_t>(3) * M * (D + 1) * (n + 1), 0.0);
   P.S.assign(static_cast<size_t>(3) * M * 3 * (n + 1), 0.0);
   P.fit_error = 0.0;
@@ -95,8 +96,39 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
   for (int i = D - 1; i >= 1; --i) outs.push_back({cheb::lobatto(i, D), i});
   for (int i = 0; i < D; ++i) outs.push_back({std::cos(cheb::kPi * (i + 0.5) / D), -1 - i});
   std::sort(outs.begin(), outs.end());
-  std::vector<double> F(static_cast<size_t>((D + 1) * ne)), Fm(static_cast<size_t>(D * ne));
   const std::vector<double> A = cheb::lobatto_fit_matrix(D);
+  std::vector<double> F(static_cast<size_t>((D + 1) * ne)), Fm(static_cast<size_t>(D * ne));
+  std::vector<double> FI(F.size()), FIm(Fm.size());
+  // [Phi | gamma] -> [Phi^-1 | -Phi^-1 gamma] (column-major n x (n + 1)).
+  auto invert = [n](const double* src, double* dst) {
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Eigen::Map<const Eigen::MatrixXd>(src, n, n));
+    Eigen::Map<Eigen::MatrixXd>(dst, n, n) = lu.inverse();
+    Eigen::Map<Eigen::VectorXd>(dst + n * n, n) = -lu.solve(Eigen::Map<const Eigen::VectorXd>(src + n * n, n));
+  };
+  // Chebyshev coefficients (D + 1 matrices) from the values at the Lobatto nodes.
+  auto fit = [&](const std::vector<double>& values, double* C) {
+    for (int j = 0; j <= D; ++j) {
+      double* cj = C + j * ne;
+      for (int e = 0; e < ne; ++e) cj[e] = 0.0;
+      for (int i = 0; i <= D; ++i) {
+        const double aji = A[static_cast<size_t>(j * (D + 1) + i)];
+        const double* fi = &values[static_cast<size_t>(i * ne)];
+        for (int e = 0; e < ne; ++e) cj[e] += aji * fi[e];
+      }
+    }
+  };
+  // The fit checked between its nodes, where an interpolant's error peaks.
+  auto check = [&](const double* C, const std::vector<double>& mid) {
+    for (int i = 0; i < D; ++i) {
+      double T[41];
+      cheb::basis(std::cos(cheb::kPi * (i + 0.5) / D), D, T);
+      for (int e = 0; e < ne; ++e) {
+        double v = 0.0;
+        for (int j = 0; j <= D; ++j) v += T[j] * C[j * ne + e];
+        P.fit_error = std::max(P.fit_error, std::fabs(v - mid[static_cast<size_t>(i * ne + e)]));
+      }
+    }
+  };
   auto store = [&](const double* y, double* dst) {
     // [Phi | gamma] column-major from the integrator's [state | tangent columns].
     std::copy(y + n, y + n + n * n, dst);
@@ -125,15 +157,10 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
       store(integ.y(), &F[0]);  // node 0 is t = +1
       std::copy(F.begin(), F.begin() + ne, P.E.begin() + static_cast<long>(P.eidx(b, k)));
       double* C = &P.C[P.cidx(b, k)];
-      for (int j = 0; j <= D; ++j) {
-        double* cj = C + j * ne;
-        for (int e = 0; e < ne; ++e) cj[e] = 0.0;
-        for (int i = 0; i <= D; ++i) {
-          const double aji = A[static_cast<size_t>(j * (D + 1) + i)];
-          const double* fi = &F[static_cast<size_t>(i * ne)];
-          for (int e = 0; e < ne; ++e) cj[e] += aji * fi[e];
-        }
-      }
+      fit(F, C);
+      for (int i = 0; i <= D; ++i) invert(&F[static_cast<size_t>(i * ne)], &FI[static_cast<size_t>(i * ne)]);
+      for (int i = 0; i < D; ++i) invert(&Fm[static_cast<size_t>(i * ne)], &FIm[static_cast<size_t>(i * ne)]);
+      fit(FI, &P.CI[P.cidx(b, k)]);
       double* W = &P.W[P.widx(b, k)];
       for (int j = 0; j <= D; ++j)
         for (int c = 0; c <= n; ++c) W[j * (n + 1) + c] = C[j * ne + c * n + w];
@@ -150,16 +177,8 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
         S[(n + 1) + c] = wp;
         S[2 * (n + 1) + c] = rest + std::fabs(W[c] - 0.5 * (wp + wm)) + std::fabs(W[(n + 1) + c] - 0.5 * (wp - wm));
       }
-      // The fit checked between its nodes, where an interpolant's error peaks.
-      for (int i = 0; i < D; ++i) {
-        double T[41];
-        cheb::basis(std::cos(cheb::kPi * (i + 0.5) / D), D, T);
-        for (int e = 0; e < ne; ++e) {
-          double v = 0.0;
-          for (int j = 0; j <= D; ++j) v += T[j] * C[j * ne + e];
-          P.fit_error = std::max(P.fit_error, std::fabs(v - Fm[static_cast<size_t>(i * ne + e)]));
-        }
-      }
+      check(C, Fm);
+      check(&P.CI[P.cidx(b, k)], FIm);
     }
   }
   P.rhs_evals = integ.stats().rhs_evals;
@@ -168,7 +187,8 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
 }  // namespace
 
 size_t PropagatorTable::bytes() const {
-  return sizeof(double) * (E.size() + C.size() + W.size() + cut.size()) + piece.size() * sizeof(int);
+  return sizeof(double) * (E.size() + C.size() + CI.size() + W.size() + S.size() + cut.size()) +
+         piece.size() * sizeof(int);
 }
 
 size_t PropagatorTable::hot_bytes() const { return sizeof(double) * (E.size() + S.size()); }
@@ -286,13 +306,20 @@ void affine_k(const double* E, const double* z, double* x) {
 }
 
 template <int N>
-void linear_k(const double* E, const double* Z, int m, double* X) {
+void linear_cols(const double* E, const double* Z, int m, double* X) {
   for (int q = 0; q < m; ++q) {
     double acc[N] = {};
     for (int c = 0; c < N; ++c)
       for (int r = 0; r < N; ++r) acc[r] += E[c * N + r] * Z[q * N + c];
     for (int r = 0; r < N; ++r) X[q * N + r] = acc[r];
   }
+}
+
+// The full tangent matrix (Lyapunov spectrum, monodromy) at a compile-time column count.
+template <int N>
+void linear_k(const double* E, const double* Z, int m, double* X) {
+  if (m == N) linear_cols<N>(E, Z, N, X);
+  else linear_cols<N>(E, Z, m, X);
 }
 
 template <int N>
@@ -318,21 +345,19 @@ void w3_n(int n, const double* W, int D, const double* z, double* w) {
   n == 6 ? w3_k<6>(W, D, z, w) : w3_k<2>(W, D, z, w);
 }
 
-// z (and Z) with Phi z + gamma = x (Phi Z = X) for Pu = [Phi | gamma], at fixed size.
+// z (and Z) with Phi z + gamma = y (Phi Z = Y) for Pu = [Phi | gamma], from Pi, the inverse map's
+// series at the same point: z = Pi [y; 1], then one Newton step on the forward series, so that Pu
+// carries z to y to rounding (the inverse series alone would leave the fit error, about 1e-12, and
+// w3 right after a crossing a hair on the wrong side of the boundary). Tangents: Z = Pi Y.
 template <int N>
-void solve_start(const double* Pu, const double* y, int m, double* z) {
-  using Mat = Eigen::Matrix<double, N, N>;
-  using Vec = Eigen::Matrix<double, N, 1>;
-  const Mat Phi = Eigen::Map<const Mat>(Pu);
-  const Eigen::PartialPivLU<Mat> lu(Phi);
-  const Vec rhs = Eigen::Map<const Vec>(y) - Eigen::Map<const Vec>(Pu + N * N);
-  Eigen::Map<Vec> zs(z);
-  zs = lu.solve(rhs);
-  if (m > 0) {
-    using Tan = Eigen::Matrix<double, N, Eigen::Dynamic, 0, N, N>;
-    const Tan T = Eigen::Map<const Eigen::MatrixXd>(y + N, N, m);
-    Eigen::Map<Eigen::MatrixXd>(z + N, N, m) = lu.solve(T);
-  }
+void start_k(const double* Pu, const double* Pi, const double* y, int m, double* z) {
+  double z0[N], r[N], d[N];
+  affine_k<N>(Pi, y, z0);
+  affine_k<N>(Pu, z0, r);
+  for (int i = 0; i < N; ++i) r[i] = y[i] - r[i];
+  linear_cols<N>(Pi, r, 1, d);
+  for (int i = 0; i < N; ++i) z[i] = z0[i] + d[i];
+  if (m > 0) linear_k<N>(Pi, y + N, m, z + N);
 }
 
 }  // namespace
@@ -358,11 +383,13 @@ void Flow::prop_load() {
   }
   const PropagatorTable& P = *ptab_;
   const int n = P.n, m = sys_.ntangent(), D = P.D;
-  double T[41], Pu[42];
+  double T[41], Pu[42], Pi[42];
   cheb::basis(pu_, D, T);
-  series_n(n, &P.C[P.cidx(sys_.mode + 1, pk_)], D, T, Pu);
-  if (n == 6) solve_start<6>(Pu, y_.data(), m, pz_.data());
-  else solve_start<2>(Pu, y_.data(), m, pz_.data());
+  const size_t c = P.cidx(sys_.mode + 1, pk_);
+  series_n(n, &P.C[c], D, T, Pu);
+  series_n(n, &P.CI[c], D, T, Pi);
+  if (n == 6) start_k<6>(Pu, Pi, y_.data(), m, pz_.data());
+  else start_k<2>(Pu, Pi, y_.data(), m, pz_.data());
 }
 
 // The first crossing in [lo, hi] that changes the branch, on the series of w3 for the virtual

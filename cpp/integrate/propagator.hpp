@@ -31,6 +31,9 @@ struct PropagatorTable {
   // Chebyshev coefficients of [Phi(t) | gamma(t)] on sub-interval k, t in [-1, 1]: D + 1 matrices
   // n x (n + 1) per (b, k).
   std::vector<double> C;
+  // Chebyshev coefficients of the inverse map [Phi(t)^-1 | -Phi(t)^-1 gamma(t)] (same layout as C):
+  // the virtual start of a sub-interval from a state inside it (after a crossing) without a solve.
+  std::vector<double> CI;
   // The w3 row of C, contiguous: (D + 1) x (n + 1) per (b, k) (what the certificate reads).
   std::vector<double> W;
   // The cheap certificate's rows per (b, k), 3 (n + 1) values: w3 at t = -1 and t = +1 as rows
@@ -45,7 +48,7 @@ struct PropagatorTable {
   size_t cidx(int b, int k) const { return (static_cast<size_t>(b) * M + k) * (D + 1) * n * (n + 1); }
   size_t widx(int b, int k) const { return (static_cast<size_t>(b) * M + k) * (D + 1) * (n + 1); }
   size_t sidx(int b, int k) const { return (static_cast<size_t>(b) * M + k) * 3 * (n + 1); }
-  // Bytes held by the matrices (E, C, W) and the cuts.
+  // Bytes held by the matrices (E, C, CI, W, S) and the cuts.
   size_t bytes() const;
   // Bytes touched by a sub-interval taken whole (E and W): the hot working set.
   size_t hot_bytes() const;  // E and S
