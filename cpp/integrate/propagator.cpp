@@ -296,6 +296,24 @@ void series_k(const double* C, int D, const double* T, double* Pu) {
   for (int e = 0; e < NE; ++e) Pu[e] = acc[e];
 }
 
+// out = sum_j T_j C_j [z; last]: the series applied to one vector (no tangents). The D + 1
+// matrices of a sub-interval are one contiguous N x (N + 1)(D + 1) column-major matrix, so this is
+// one matrix-vector product with N accumulators (where the matrix sum keeps N (N + 1) of them, more
+// than the registers hold, and then applies it).
+template <int N>
+void apply_k(const double* C, int D, const double* T, const double* z, double last, double* out) {
+  double acc[N] = {};
+  for (int j = 0; j <= D; ++j) {
+    const double* Cj = C + j * N * (N + 1);
+    for (int c = 0; c < N; ++c) {
+      const double v = T[j] * z[c];
+      for (int r = 0; r < N; ++r) acc[r] += Cj[c * N + r] * v;
+    }
+    for (int r = 0; r < N; ++r) acc[r] += Cj[N * N + r] * (T[j] * last);
+  }
+  for (int r = 0; r < N; ++r) out[r] = acc[r];
+}
+
 template <int N>
 void affine_k(const double* E, const double* z, double* x) {
   double acc[N];
@@ -345,10 +363,13 @@ void w3_n(int n, const double* W, int D, const double* z, double* w) {
   n == 6 ? w3_k<6>(W, D, z, w) : w3_k<2>(W, D, z, w);
 }
 
-// z (and Z) with Phi z + gamma = y (Phi Z = Y) for Pu = [Phi | gamma], from Pi, the inverse map's
-// series at the same point: z = Pi [y; 1], then one Newton step on the forward series, so that Pu
-// carries z to y to rounding (the inverse series alone would leave the fit error, about 1e-12, and
-// w3 right after a crossing a hair on the wrong side of the boundary). Tangents: Z = Pi Y.
+// The virtual start z (and Z) of a sub-interval for the state y (and tangents Y) at u, from Pu and
+// Pi, the forward and inverse maps' series at u: z = Pi [y; 1], then one Newton step on the forward
+// series, so that Pu carries z to y to rounding, Z = Pi Y. Without the Newton step the inverse
+// series would leave their mismatch with the forward ones (about 1e-12): w3 right after a crossing
+// a hair on the wrong side of the boundary, and a bias at every crossing that a slowly contracting
+// attractor adds up (15 times the Poincare error at the bench point). The step replaces the LU
+// solve of the forward series that this took before, at a third of its cost.
 template <int N>
 void start_k(const double* Pu, const double* Pi, const double* y, int m, double* z) {
   double z0[N], r[N], d[N];
@@ -360,6 +381,16 @@ void start_k(const double* Pu, const double* Pi, const double* y, int m, double*
   if (m > 0) linear_k<N>(Pi, y + N, m, z + N);
 }
 
+template <int N>
+void start_vec(const double* C, const double* CI, int D, const double* T, const double* y, double* z) {
+  double z0[N], r[N], d[N];
+  apply_k<N>(CI, D, T, y, 1.0, z0);
+  apply_k<N>(C, D, T, z0, 1.0, r);
+  for (int i = 0; i < N; ++i) r[i] = y[i] - r[i];
+  apply_k<N>(CI, D, T, r, 0.0, d);
+  for (int i = 0; i < N; ++i) z[i] = z0[i] + d[i];
+}
+
 }  // namespace
 
 // out = state (and tangents) at u from the virtual start z on branch index b; Pu receives the
@@ -369,7 +400,12 @@ void Flow::prop_eval(int b, double u, const double* z, double* out, double* Pu) 
   const int n = P.n, D = P.D;
   double T[41];
   cheb::basis(u, D, T);
-  series_n(n, &P.C[P.cidx(b, pk_)], D, T, Pu);
+  const double* C = &P.C[P.cidx(b, pk_)];
+  if (sys_.ntangent() == 0) {
+    n == 6 ? apply_k<6>(C, D, T, z, 1.0, out) : apply_k<2>(C, D, T, z, 1.0, out);
+    return;
+  }
+  series_n(n, C, D, T, Pu);
   affine_n(n, Pu, z, out);
   linear_n(n, Pu, z + n, sys_.ntangent(), out + n);
 }
@@ -386,6 +422,13 @@ void Flow::prop_load() {
   double T[41], Pu[42], Pi[42];
   cheb::basis(pu_, D, T);
   const size_t c = P.cidx(sys_.mode + 1, pk_);
+  if (m == 0) {
+    // start_k's steps on the series applied to vectors: z0 = Pi [y; 1], r = y - Pu [z0; 1],
+    // z = z0 + Pi [r; 0].
+    if (n == 6) start_vec<6>(&P.C[c], &P.CI[c], D, T, y_.data(), pz_.data());
+    else start_vec<2>(&P.C[c], &P.CI[c], D, T, y_.data(), pz_.data());
+    return;
+  }
   series_n(n, &P.C[c], D, T, Pu);
   series_n(n, &P.CI[c], D, T, Pi);
   if (n == 6) start_k<6>(Pu, Pi, y_.data(), m, pz_.data());
@@ -516,7 +559,7 @@ void Flow::prop_run_to(double t_end, const double* times, int ntimes, SampleSink
       if (P.cut_is_jump[static_cast<size_t>(pk_)]) ++stops_;
       sys_.piece = P.piece[static_cast<size_t>(pk_)];
       pu_ = -1.0;
-      std::copy(y_.begin(), y_.end(), pz_.begin());
+      for (size_t i = 0; i < N; ++i) pz_[i] = y_[i];
     } else {
       prop_eval(sys_.mode + 1, u_stop, pz_.data(), y_.data(), pmat_.data());
       pu_ = u_stop;
