@@ -139,7 +139,7 @@ void register_analysis(py::module_& m) {
         auto sz = size.mutable_unchecked<1>();
         auto ly = lyapunov.mutable_unchecked<1>();
         auto le = lyapunov_error.mutable_unchecked<1>();
-        py::list reason;
+        py::list reason, method;
         const double nan = std::numeric_limits<double>::quiet_NaN();
         for (py::ssize_t i = 0; i < N; ++i) {
           const SweepPoint& p = r.points[static_cast<size_t>(i)];
@@ -155,6 +155,7 @@ void register_analysis(py::module_& m) {
           ly(i) = p.lyapunov;
           le(i) = p.lyapunov_error;
           reason.append(p.reason);
+          method.append(p.method);
         }
         py::dict d;
         d["poincare"] = poincare;
@@ -163,6 +164,7 @@ void register_analysis(py::module_& m) {
         d["regime"] = regime;
         d["status"] = status;
         d["reason"] = reason;
+        d["method"] = method;
         d["impacts"] = impacts;
         d["period_distance"] = distance;
         d["size"] = size;

@@ -37,6 +37,7 @@ void register_options(py::module_& m) {
       .def_readwrite("bound", &IntegratorOptions::bound)
       .def_readwrite("propagator_intervals", &IntegratorOptions::propagator_intervals)
       .def_readwrite("propagator_degree", &IntegratorOptions::propagator_degree)
+      .def_readwrite("propagator_fallback", &IntegratorOptions::propagator_fallback)
       .def("validate", [](const IntegratorOptions& o) { validate(o); });
 
   py::class_<SimulationOptions> sim(m, "SimulationOptions");

@@ -163,9 +163,11 @@ void sweep_point(const Model& model, const double* y0, const SweepOptions& o, Fl
   p = SweepPoint{};
   p.lyapunov = kNaN;
   p.lyapunov_error = kNaN;
+  p.method = method_name(o.integrator.method);  // what was asked for, until a backend has run
   try {
     flow.set_bound(o.integrator.bound);
     flow.settle(model, y0, o.transient);
+    p.method = flow.backend();
     const long e_sep = flow.entries(kSeparated), e_back = flow.entries(kBackContact);
     const int mode0 = flow.mode();
     const long imp0 = flow.impacts();

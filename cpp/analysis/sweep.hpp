@@ -59,6 +59,7 @@ struct SweepPoint {
   double lyapunov_error = 0.0;
   bool has_floquet = false;
   FloquetResult floquet;
+  std::string method;               // the backend that integrated the point (Flow::backend())
 };
 
 struct SweepResult {

@@ -35,7 +35,18 @@ void Flow::set_model(const Model& model, int ntangent) {
   integ_->bind(&sys_);
   if (options_.method == Method::propagator) {
     // One table per parameter set: a sweep or a Newton shooting calls set_model again and again.
-    if (!ptab_ || !same_model(*ptab_->model, model)) ptab_ = build_propagator(model, options_);
+    if (refused_ && same_model(*refused_, model)) {
+      ptab_.reset();  // refused before: dop853 (propagator_fallback), without a second try
+    } else if (!ptab_ || !same_model(*ptab_->model, model)) {
+      try {
+        ptab_ = build_propagator(model, options_);
+        refused_.reset();
+      } catch (const PropagatorRefused&) {
+        if (!options_.propagator_fallback) throw;
+        ptab_.reset();
+        refused_ = std::make_unique<Model>(model);
+      }
+    }
     pz_.assign(y_.size(), 0.0);
   }
 }

@@ -94,6 +94,7 @@ class Flow {
 
   IntegratorOptions options_;
   std::shared_ptr<const PropagatorTable> ptab_;
+  std::unique_ptr<Model> refused_;  // the last model the propagator refused (fallen back from)
   int pk_ = 0;                   // current sub-interval of the period
   double pu_ = -1.0;             // position in it, t in [-1, 1]
   std::vector<double> pz_;       // virtual start state (and tangents) of sub-interval pk_

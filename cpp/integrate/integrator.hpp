@@ -31,6 +31,10 @@ struct IntegratorOptions {
   // degree of the Chebyshev series on each; rtol/atol are the precomputation's tolerance.
   int propagator_intervals = 0;
   int propagator_degree = 8;
+  // method "propagator" only: where the propagator does not apply to a model (PropagatorRefused:
+  // a stiffness waveform too rough for its series), integrate that model with dop853 instead of
+  // failing (the sweeps' default method; Flow::backend() then says "dop853").
+  bool propagator_fallback = false;
 };
 
 // InvalidArgument naming the option (rtol, atol, max_steps, max_step, bound) unless usable.

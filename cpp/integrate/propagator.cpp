@@ -25,6 +25,7 @@ constexpr double kTwoPi = Model::kTwoPi;
 double tiny(double t) { return 8.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(t)); }
 
 [[noreturn]] void refuse(const std::string& why) { throw InvalidArgument("method='propagator': " + why); }
+[[noreturn]] void refuse_model(const std::string& why) { throw PropagatorRefused("method='propagator': " + why); }
 
 // The largest |eigenvalue| of the model's Jacobian over its branches and stiffness range (rad per
 // unit tau): the sub-intervals are sized so that the fastest mode turns about a radian in each.
@@ -238,7 +239,7 @@ std::shared_ptr<const PropagatorTable> build_propagator(const Model& model, cons
       std::ostringstream os;
       os << "the stiffness waveform needs more than " << kMaxIntervals
          << " sub-intervals of the mesh period (its jumps and kinks are cuts); use method='dop853'";
-      refuse(os.str());
+      refuse_model(os.str());
     }
     const Stiffness& s = model.stiffness();
     P->piece.resize(static_cast<size_t>(P->M));
@@ -259,7 +260,7 @@ std::shared_ptr<const PropagatorTable> build_propagator(const Model& model, cons
       os << "the Chebyshev series of degree " << P->D << " miss the flow by " << P->fit_error << " (more than "
          << fit_tol << ") even on " << P->M
          << " sub-intervals of the mesh period: the stiffness waveform is too rough; use method='dop853'";
-      refuse(os.str());
+      refuse_model(os.str());
     }
     m0 = std::min(kMaxIntervals, 2 * std::max(m0, P->M));
   }

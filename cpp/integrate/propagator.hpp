@@ -11,10 +11,18 @@
 #include <memory>
 #include <vector>
 
+#include "gearcore/common/errors.hpp"
 #include "gearcore/integrate/integrator.hpp"
 #include "gearcore/model/model.hpp"
 
 namespace gearcore {
+
+// The propagator does not apply to this model (its stiffness waveform needs more sub-intervals than
+// the table allows): an InvalidArgument that IntegratorOptions::propagator_fallback may turn into
+// a dop853 integration. Bad options are plain InvalidArguments, never fallen back from.
+struct PropagatorRefused : InvalidArgument {
+  using InvalidArgument::InvalidArgument;
+};
 
 struct PropagatorTable {
   std::unique_ptr<Model> model;  // a copy: the table serves models with the same parameters only

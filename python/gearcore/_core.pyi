@@ -24,6 +24,7 @@ class IntegratorOptions:
     bound: float
     propagator_intervals: int
     propagator_degree: int
+    propagator_fallback: bool
     def __init__(self) -> None: ...
     def validate(self) -> None: ...
 

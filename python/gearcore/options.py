@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from . import _core
 from ._validate import choice, integer, real
 
-__all__ = ["DEFAULT_METHOD", "IntegratorOptions", "METHODS", "integrator_options"]
+__all__ = ["DEFAULT_METHOD", "IntegratorOptions", "METHODS", "SWEEP_METHOD", "integrator_options"]
 
 # name -> what it is; the order is the order of the documentation.
 METHODS = {
@@ -23,6 +23,10 @@ METHODS = {
                   "is affine in the state within a branch; docs/analysis.md)",
 }
 DEFAULT_METHOD = "dop853"
+# The sweeps' default (bifurcation with its Lyapunov and Floquet options, regime maps): the
+# propagator, with a per-point fallback to dop853 where it refuses a model (propagator_fallback).
+# One-point functions (simulate, lyapunov, floquet, ...) keep DEFAULT_METHOD.
+SWEEP_METHOD = "propagator"
 
 _UNSET = None
 
@@ -46,6 +50,11 @@ class IntegratorOptions:
     propagator_intervals, propagator_degree : int
         Method "propagator" only: sub-intervals of the mesh period (0: chosen from the model) and
         the degree of the Chebyshev series on each.
+    propagator_fallback : bool
+        Method "propagator" only: where the propagator refuses a model (a stiffness waveform too
+        rough for its series, see docs/analysis.md), integrate that model with "dop853" instead of
+        raising (a sweep point then says so in ``method``). Set by the sweeps when their method is
+        left to the default; False (an error) when "propagator" is asked for.
 
     Raises
     ------
@@ -67,6 +76,7 @@ class IntegratorOptions:
     bound: float = 1e6
     propagator_intervals: int = 0
     propagator_degree: int = 8
+    propagator_fallback: bool = False
 
     def __post_init__(self):
         # Types are converted here; the ranges are the C++ core's to check (one validator).
@@ -78,6 +88,8 @@ class IntegratorOptions:
         for name in ("propagator_intervals", "propagator_degree"):
             object.__setattr__(self, name, integer(name, getattr(self, name), minimum=-2**30,
                                                    maximum=2**30))
+        if not isinstance(self.propagator_fallback, bool):
+            raise ValueError(f"propagator_fallback must be True or False, got {self.propagator_fallback!r}")
         self.to_core().validate()
 
     def to_core(self):
@@ -97,6 +109,7 @@ class IntegratorOptions:
         o.rtol, o.atol, o.max_step, o.bound = self.rtol, self.atol, self.max_step, self.bound
         o.max_steps = self.max_steps
         o.propagator_intervals, o.propagator_degree = self.propagator_intervals, self.propagator_degree
+        o.propagator_fallback = self.propagator_fallback
         return o
 
     def replace(self, **changes):
@@ -134,7 +147,9 @@ def integrator_options(integrator=None, *, default_method=DEFAULT_METHOD, method
     """The IntegratorOptions of a call that takes either ``integrator=`` or the loose keywords.
 
     Loose keywords left as None take the defaults of :class:`IntegratorOptions` (the method:
-    ``default_method``); giving both ``integrator`` and a loose keyword is an error.
+    ``default_method``); giving both ``integrator`` and a loose keyword is an error. A defaulted
+    method "propagator" (the sweeps' :data:`SWEEP_METHOD`) falls back to "dop853" per model
+    where the propagator refuses it; an explicit one does not.
     """
     loose = dict(method=method, rtol=rtol, atol=atol, max_steps=max_steps, max_step=max_step,
                  bound=bound)
@@ -146,5 +161,8 @@ def integrator_options(integrator=None, *, default_method=DEFAULT_METHOD, method
         if given:
             raise ValueError(f"give either integrator= or {', '.join(given)}, not both")
         return integrator
-    given.setdefault("method", default_method)
+    if "method" not in given:
+        given["method"] = default_method
+        if default_method == "propagator":
+            given["propagator_fallback"] = True
     return IntegratorOptions(**given)

@@ -12,7 +12,7 @@ from . import _core
 from ._validate import choice, flag, integer, real, vector
 from .memory import check_memory
 from .model import PARAMETERS, Model
-from .options import IntegratorOptions, integrator_options
+from .options import SWEEP_METHOD, IntegratorOptions, integrator_options
 from .progress import progress_callback
 from .system import GearSystem
 
@@ -195,6 +195,10 @@ class BifurcationResult:
     settings : dict
         Every argument used, with the gearcore and SUNDIALS versions.
     models : list of Model
+    method : ndarray (npoints,) str
+        The backend that integrated each point's attractor: the method asked for, or "dop853"
+        where the default "propagator" refused the point's model and fell back (the settings'
+        ``propagator_fallback``).
 
     Examples
     --------
@@ -227,6 +231,7 @@ class BifurcationResult:
     models: list = field(repr=False)
     floquet_status: np.ndarray = None
     floquet_reason: np.ndarray = None
+    method: np.ndarray = None
 
     @property
     def ok(self):
@@ -385,7 +390,7 @@ def bifurcation(model_or_system, param, values, *, rpm=None, transient=300, samp
     threads=None, y0=None, start="fresh", max_period=16, period_tol=1e-4, range_samples=16,
     lyapunov=False, lyapunov_periods=500, renormalize=1, floquet=False, floquet_n=1,
     floquet_tol=1e-10, floquet_max_iter=40, imag_tol=1e-9, rtol=1e-10, atol=1e-12,
-    method="dop853", max_steps=10_000_000, max_step=0.0, bound=1e6, integrator=None,
+    method="propagator", max_steps=10_000_000, max_step=0.0, bound=1e6, integrator=None,
     progress=False) -> BifurcationResult``
 
     For each value one Model is built (so any parameter works) and integrated for ``transient``
@@ -431,9 +436,14 @@ def bifurcation(model_or_system, param, values, *, rpm=None, transient=300, samp
         with ``floquet_tol``, ``floquet_max_iter``, ``imag_tol`` as in :func:`floquet`. The orbit
         is followed where it is unstable too (the paper's Figs. 17 and 19).
     rtol, atol, method, max_steps, max_step
-        Integrator settings, as for :func:`gearcore.simulate`; sweeps default to the explicit
-        "dop853" backend (about 100x faster than CVODE on this model at equal accuracy, see
-        BENCHMARKS.md), "adams" / "bdf" select CVODE.
+        Integrator settings, as for :func:`gearcore.simulate`. Sweeps default to "propagator"
+        (:data:`gearcore.options.SWEEP_METHOD`: precomputed transition matrices per contact
+        branch, about 5x faster than "dop853" per point on the paper preset, see BENCHMARKS.md),
+        with the precomputation at ``rtol``/``atol``; a point whose model the propagator refuses
+        (a stiffness waveform too rough for its series, docs/analysis.md) is integrated with
+        "dop853" instead, and ``method`` of the result says so. An explicit ``method="propagator"``
+        never falls back (such a point is "failed" with the refusal as its reason); "dop853" is
+        the explicit one-step backend, "adams" / "bdf" select CVODE.
     bound : float
         A state component beyond this magnitude marks the point "diverged".
     integrator : gearcore.IntegratorOptions, optional
@@ -490,8 +500,9 @@ def bifurcation(model_or_system, param, values, *, rpm=None, transient=300, samp
         range_samples=range_samples, lyapunov=lyapunov, lyapunov_periods=lyapunov_periods,
         renormalize=renormalize, floquet=floquet, floquet_n=floquet_n, floquet_tol=floquet_tol,
         floquet_max_iter=floquet_max_iter, imag_tol=imag_tol,
-        integrator=integrator_options(integrator, method=method, rtol=rtol, atol=atol,
-                                      max_steps=max_steps, max_step=max_step, bound=bound))
+        integrator=integrator_options(integrator, default_method=SWEEP_METHOD, method=method,
+                                      rtol=rtol, atol=atol, max_steps=max_steps,
+                                      max_step=max_step, bound=bound))
     models = []
     for i, v in enumerate(values):
         try:
@@ -533,4 +544,5 @@ def bifurcation(model_or_system, param, values, *, rpm=None, transient=300, samp
         lyapunov_error=r["lyapunov_error"] if settings.lyapunov else None,
         floquet_max=fmax, floquet_multipliers=fmult, floquet_bifurcation=fbif,
         floquet_converged=fconv, floquet_orbit=forbit, settings=record, models=models,
-        floquet_status=fstatus, floquet_reason=freason)
+        floquet_status=fstatus, floquet_reason=freason,
+        method=np.array(r["method"], dtype=str) if "method" in r else None)

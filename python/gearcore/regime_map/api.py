@@ -11,7 +11,7 @@ import numpy as np
 from .. import _core
 from .._validate import flag, integer, real, vector
 from ..model import Model
-from ..options import integrator_options
+from ..options import SWEEP_METHOD, integrator_options
 from ..progress import Progress
 from ..sweep import STATUS as _STATUS
 from ..sweep import _settings, sweep_settings
@@ -158,7 +158,7 @@ def regime_map(model_or_system, x, y, *, rpm=None, transient=300, samples=64, ma
     ``regime_map(model_or_system, x=(name, values), y=(name, values), *, rpm=None,
     transient=300, samples=64, max_period=16, period_tol=1e-4, range_samples=16, lyapunov=True,
     lyapunov_periods=500, renormalize=1, floquet=False, floquet_n=1, floquet_tol=1e-10,
-    floquet_max_iter=40, imag_tol=1e-9, y0=None, rtol=1e-10, atol=1e-12, method="dop853",
+    floquet_max_iter=40, imag_tol=1e-9, y0=None, rtol=1e-10, atol=1e-12, method="propagator",
     max_steps=10_000_000, max_step=0.0, bound=1e6, poincare=False, threads=None, client=None,
     chunk_size=256, retries=2, store=None, resume=False, progress=True) -> RegimeMap``
 
@@ -191,8 +191,10 @@ def regime_map(model_or_system, x, y, *, rpm=None, transient=300, samples=64, ma
         The continuation restarts at every chunk, so where several orbits coexist the answer can
         depend on ``chunk_size``; the chunk layout is recorded and a resume keeps it.
     rtol, atol, method, max_steps, max_step, bound
-        Integrator settings; ``method`` "dop853" (default: the explicit backend, fastest for the
-        non-stiff gear model), "adams" or "bdf".
+        Integrator settings, as for :func:`gearcore.bifurcation`: the default ``method`` is
+        "propagator" (:data:`gearcore.options.SWEEP_METHOD`), falling back to "dop853" at a point
+        whose model it refuses (the settings record ``propagator_fallback``); an explicit
+        "propagator" does not fall back. "dop853", "adams" or "bdf" select those backends.
     poincare : bool
         Also keep the Poincare samples (ny, nx, samples, 2*dof). With ``store=`` they are streamed
         to the store chunk by chunk and ``.poincare`` is the store's array, so memory stays at a
@@ -284,7 +286,7 @@ def regime_map(model_or_system, x, y, *, rpm=None, transient=300, samples=64, ma
         range_samples=range_samples, lyapunov=lyapunov, lyapunov_periods=lyapunov_periods,
         renormalize=renormalize, floquet=floquet, floquet_n=floquet_n, floquet_tol=floquet_tol,
         floquet_max_iter=floquet_max_iter, imag_tol=imag_tol,
-        integrator=integrator_options(integrator, method=method, rtol=rtol, atol=atol,
+        integrator=integrator_options(integrator, default_method=SWEEP_METHOD, method=method, rtol=rtol, atol=atol,
                                       max_steps=max_steps, max_step=max_step, bound=bound))
     nthreads = 0 if threads is None else integer("threads", threads, minimum=1, maximum=4096)
     chunk_size = integer("chunk_size", chunk_size, minimum=1, maximum=10_000_000)
@@ -408,7 +410,7 @@ def stream_bifurcation(model_or_system, param, values, store, *, rpm=None, trans
     """A bifurcation sweep streamed to a Zarr store: memory stays at a few chunks.
 
     ``stream_bifurcation(model_or_system, param, values, store, *, rpm=None, ...,
-    method="dop853", chunk_size=256, client=None, resume=False, progress=True) -> RegimeMap``
+    method="propagator", chunk_size=256, client=None, resume=False, progress=True) -> RegimeMap``
 
     The same points, settings and defaults as :func:`gearcore.analysis.bifurcation` with
     ``start="fresh"`` (bitwise the same numbers), but every chunk of ``chunk_size`` values is
