@@ -122,7 +122,7 @@ int main() {
       ok = false;
     }
     if (pr == 1e-11) {
-      std::printf("  memory per point: %zu bytes held (E, C, W), %zu bytes touched by whole sub-intervals\n",
+      std::printf("  memory per point: %zu bytes held (E, C, CI, W, S), %zu bytes touched by whole sub-intervals\n",
                   r.bytes, r.hot);
     }
   }

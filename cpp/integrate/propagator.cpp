@@ -78,7 +78,7 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
   P.CI.assign(P.C.size(), 0.0);
   P.W.assign(static_cast<size_t>(3) * M * (D + 1) * (n + 1), 0.0);
   P.S.assign(static_cast<size_t>(3) * M * 3 * (n + 1), 0.0);
-  P.fit_error = 0.0;
+  P.fit_error = P.inverse_fit_error = 0.0;
   P.rhs_evals = 0;
   IntegratorOptions io = o;
   io.method = Method::dop853;
@@ -119,14 +119,14 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
     }
   };
   // The fit checked between its nodes, where an interpolant's error peaks.
-  auto check = [&](const double* C, const std::vector<double>& mid) {
+  auto check = [&](const double* C, const std::vector<double>& mid, double& error) {
     for (int i = 0; i < D; ++i) {
       double T[41];
       cheb::basis(std::cos(cheb::kPi * (i + 0.5) / D), D, T);
       for (int e = 0; e < ne; ++e) {
         double v = 0.0;
         for (int j = 0; j <= D; ++j) v += T[j] * C[j * ne + e];
-        P.fit_error = std::max(P.fit_error, std::fabs(v - mid[static_cast<size_t>(i * ne + e)]));
+        error = std::max(error, std::fabs(v - mid[static_cast<size_t>(i * ne + e)]));
       }
     }
   };
@@ -164,22 +164,23 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
       fit(FI, &P.CI[P.cidx(b, k)]);
       double* W = &P.W[P.widx(b, k)];
       for (int j = 0; j <= D; ++j)
-        for (int c = 0; c <= n; ++c) W[j * (n + 1) + c] = C[j * ne + c * n + w];
+        for (int c = 0; c <= n; ++c) W[c * (D + 1) + j] = C[j * ne + c * n + w];
       double* S = &P.S[P.sidx(b, k)];
       for (int c = 0; c <= n; ++c) {
         double wm = 0.0, wp = 0.0, rest = 0.0;
         for (int j = 0; j <= D; ++j) {
-          const double v = W[j * (n + 1) + c];
+          const double v = W[c * (D + 1) + j];
           wp += v;
           wm += (j % 2 ? -v : v);
           if (j >= 2) rest += std::fabs(v);
         }
         S[c] = wm;
         S[(n + 1) + c] = wp;
-        S[2 * (n + 1) + c] = rest + std::fabs(W[c] - 0.5 * (wp + wm)) + std::fabs(W[(n + 1) + c] - 0.5 * (wp - wm));
+        S[2 * (n + 1) + c] =
+            rest + std::fabs(W[c * (D + 1)] - 0.5 * (wp + wm)) + std::fabs(W[c * (D + 1) + 1] - 0.5 * (wp - wm));
       }
-      check(C, Fm);
-      check(&P.CI[P.cidx(b, k)], FIm);
+      check(C, Fm, P.fit_error);
+      check(&P.CI[P.cidx(b, k)], FIm, P.inverse_fit_error);
     }
   }
   P.rhs_evals = integ.stats().rhs_evals;
@@ -254,7 +255,9 @@ std::shared_ptr<const PropagatorTable> build_propagator(const Model& model, cons
       if (it != P->cut.end()) P->cut_is_jump[static_cast<size_t>(it - P->cut.begin())] = 1;
     }
     fill(*P, o);
-    if (P->fit_error <= fit_tol || !automatic) break;
+    // The inverse series only seed a Newton step on the forward ones (prop_load): they need not
+    // match the forward accuracy, only be close enough for that step to reach rounding.
+    if ((P->fit_error <= fit_tol && P->inverse_fit_error <= 1e-8) || !automatic) break;
     if (P->M >= kMaxIntervals) {
       std::ostringstream os;
       os << "the Chebyshev series of degree " << P->D << " miss the flow by " << P->fit_error << " (more than "
@@ -341,13 +344,16 @@ void linear_k(const double* E, const double* Z, int m, double* X) {
   else linear_cols<N>(E, Z, m, X);
 }
 
+// W holds the w3 row's coefficients column by column ((D + 1) per column of [Phi | gamma]), so
+// that the D + 1 coefficients are formed side by side (vectorised over j).
 template <int N>
 void w3_k(const double* W, int D, const double* z, double* w) {
-  for (int j = 0; j <= D; ++j) {
-    const double* row = W + j * (N + 1);
-    double s = row[N];
-    for (int c = 0; c < N; ++c) s += row[c] * z[c];
-    w[j] = s;
+  const int L = D + 1;
+  for (int j = 0; j < L; ++j) w[j] = W[N * L + j];
+  for (int c = 0; c < N; ++c) {
+    const double zc = z[c];
+    const double* col = W + c * L;
+    for (int j = 0; j < L; ++j) w[j] += col[j] * zc;
   }
 }
 

@@ -42,13 +42,15 @@ struct PropagatorTable {
   // Chebyshev coefficients of the inverse map [Phi(t)^-1 | -Phi(t)^-1 gamma(t)] (same layout as C):
   // the virtual start of a sub-interval from a state inside it (after a crossing) without a solve.
   std::vector<double> CI;
-  // The w3 row of C, contiguous: (D + 1) x (n + 1) per (b, k) (what the certificate reads).
+  // The w3 row of C, contiguous: (n + 1) x (D + 1) per (b, k), the D + 1 coefficients of each
+  // column of [Phi | gamma] together (what the certificate reads).
   std::vector<double> W;
   // The cheap certificate's rows per (b, k), 3 (n + 1) values: w3 at t = -1 and t = +1 as rows
   // acting on [z; 1], then S_i = sum_j |R_ji| for the remainder R of the series after its chord,
   // so that |w3(t) - chord(t)| <= sum_i S_i |z_i| + S_n for the start state z.
   std::vector<double> S;
   double fit_error = 0.0;      // largest measured deviation of the series from the integration
+  double inverse_fit_error = 0.0;  // the same for the inverse map's series CI
   double build_seconds = 0.0;  // wall time of the precomputation
   long rhs_evals = 0;          // right-hand-side evaluations of the precomputation
 
