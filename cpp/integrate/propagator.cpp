@@ -67,8 +67,20 @@ std::vector<double> make_cuts(const Stiffness& s, double hmax) {
   return cuts;
 }
 
-// Integrates the n + 1 columns of branch `mode` over every sub-interval; fills E, C, W and the
-// measured fit error.
+template <int N>
+void invert_affine(const double* src, double* dst) {
+  using Mat = Eigen::Matrix<double, N, N>;
+  using Vec = Eigen::Matrix<double, N, 1>;
+  const Mat Phi = Eigen::Map<const Mat>(src);
+  const Eigen::PartialPivLU<Mat> lu(Phi);
+  Eigen::Map<Mat> inv(dst);
+  inv = lu.inverse();
+  Eigen::Map<Vec> g(dst + N * N);
+  g = -lu.solve(Eigen::Map<const Vec>(src + N * N));
+}
+
+// Integrates the n + 1 columns of branch `mode` over every sub-interval; fills E, C, CI, W, S and
+// the measured fit errors.
 void fill(PropagatorTable& P, const IntegratorOptions& o) {
   const Model& model = *P.model;
   const int n = P.n, D = P.D, M = P.M, ne = n * (n + 1);
@@ -100,11 +112,9 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
   const std::vector<double> A = cheb::lobatto_fit_matrix(D);
   std::vector<double> F(static_cast<size_t>((D + 1) * ne)), Fm(static_cast<size_t>(D * ne));
   std::vector<double> FI(F.size()), FIm(Fm.size());
-  // [Phi | gamma] -> [Phi^-1 | -Phi^-1 gamma] (column-major n x (n + 1)).
+  // [Phi | gamma] -> [Phi^-1 | -Phi^-1 gamma] (column-major n x (n + 1)), at fixed size.
   auto invert = [n](const double* src, double* dst) {
-    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Eigen::Map<const Eigen::MatrixXd>(src, n, n));
-    Eigen::Map<Eigen::MatrixXd>(dst, n, n) = lu.inverse();
-    Eigen::Map<Eigen::VectorXd>(dst + n * n, n) = -lu.solve(Eigen::Map<const Eigen::VectorXd>(src + n * n, n));
+    n == 6 ? invert_affine<6>(src, dst) : invert_affine<2>(src, dst);
   };
   // Chebyshev coefficients (D + 1 matrices) from the values at the Lobatto nodes.
   auto fit = [&](const std::vector<double>& values, double* C) {
