@@ -241,7 +241,11 @@ std::shared_ptr<const PropagatorTable> build_propagator(const Model& model, cons
   P->branches[kDriveContact + 1] = true;
   const double Om = model.params().Omega;
   const bool automatic = o.propagator_intervals == 0;
-  int m0 = automatic ? std::max(4, static_cast<int>(std::ceil(kTwoPi * fastest_rate(model) / Om))) : o.propagator_intervals;
+  // Clamped before the conversion: a slow mesh (or a NaN rate) would overflow int; past the limit
+  // make_cuts stops and the model is refused below.
+  const double m_auto = std::ceil(kTwoPi * fastest_rate(model) / Om);
+  int m0 = !automatic ? o.propagator_intervals
+                      : m_auto <= kMaxIntervals ? std::max(4, static_cast<int>(m_auto)) : kMaxIntervals + 1;
   const double fit_tol = std::max(100.0 * o.rtol, 1e-12);
   for (;;) {
     P->cut = make_cuts(model.stiffness(), kTwoPi / m0);
