@@ -25,6 +25,7 @@ constexpr double kTwoPi = Model::kTwoPi;
 double tiny(double t) { return 8.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(t)); }
 
 [[noreturn]] void refuse(const std::string& why) { throw InvalidArgument("method='propagator': " + why); }
+[[noreturn]] void refuse_model(const std::string& why) { throw PropagatorRefused("method='propagator': " + why); }
 
 // The largest |eigenvalue| of the model's Jacobian over its branches and stiffness range (rad per
 // unit tau): the sub-intervals are sized so that the fastest mode turns about a radian in each.
@@ -66,17 +67,30 @@ std::vector<double> make_cuts(const Stiffness& s, double hmax) {
   return cuts;
 }
 
-// Integrates the n + 1 columns of branch `mode` over every sub-interval; fills E, C, W and the
-// measured fit error.
+template <int N>
+void invert_affine(const double* src, double* dst) {
+  using Mat = Eigen::Matrix<double, N, N>;
+  using Vec = Eigen::Matrix<double, N, 1>;
+  const Mat Phi = Eigen::Map<const Mat>(src);
+  const Eigen::PartialPivLU<Mat> lu(Phi);
+  Eigen::Map<Mat> inv(dst);
+  inv = lu.inverse();
+  Eigen::Map<Vec> g(dst + N * N);
+  g = -lu.solve(Eigen::Map<const Vec>(src + N * N));
+}
+
+// Integrates the n + 1 columns of branch `mode` over every sub-interval; fills E, C, CI, W, S and
+// the measured fit errors.
 void fill(PropagatorTable& P, const IntegratorOptions& o) {
   const Model& model = *P.model;
   const int n = P.n, D = P.D, M = P.M, ne = n * (n + 1);
   const double Om = model.params().Omega;
   P.E.assign(static_cast<size_t>(3) * M * ne, 0.0);
   P.C.assign(static_cast<size_t>(3) * M * (D + 1) * ne, 0.0);
+  P.CI.assign(P.C.size(), 0.0);
   P.W.assign(static_cast<size_t>(3) * M * (D + 1) * (n + 1), 0.0);
   P.S.assign(static_cast<size_t>(3) * M * 3 * (n + 1), 0.0);
-  P.fit_error = 0.0;
+  P.fit_error = P.inverse_fit_error = 0.0;
   P.rhs_evals = 0;
   IntegratorOptions io = o;
   io.method = Method::dop853;
@@ -95,8 +109,37 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
   for (int i = D - 1; i >= 1; --i) outs.push_back({cheb::lobatto(i, D), i});
   for (int i = 0; i < D; ++i) outs.push_back({std::cos(cheb::kPi * (i + 0.5) / D), -1 - i});
   std::sort(outs.begin(), outs.end());
-  std::vector<double> F(static_cast<size_t>((D + 1) * ne)), Fm(static_cast<size_t>(D * ne));
   const std::vector<double> A = cheb::lobatto_fit_matrix(D);
+  std::vector<double> F(static_cast<size_t>((D + 1) * ne)), Fm(static_cast<size_t>(D * ne));
+  std::vector<double> FI(F.size()), FIm(Fm.size());
+  // [Phi | gamma] -> [Phi^-1 | -Phi^-1 gamma] (column-major n x (n + 1)), at fixed size.
+  auto invert = [n](const double* src, double* dst) {
+    n == 6 ? invert_affine<6>(src, dst) : invert_affine<2>(src, dst);
+  };
+  // Chebyshev coefficients (D + 1 matrices) from the values at the Lobatto nodes.
+  auto fit = [&](const std::vector<double>& values, double* C) {
+    for (int j = 0; j <= D; ++j) {
+      double* cj = C + j * ne;
+      for (int e = 0; e < ne; ++e) cj[e] = 0.0;
+      for (int i = 0; i <= D; ++i) {
+        const double aji = A[static_cast<size_t>(j * (D + 1) + i)];
+        const double* fi = &values[static_cast<size_t>(i * ne)];
+        for (int e = 0; e < ne; ++e) cj[e] += aji * fi[e];
+      }
+    }
+  };
+  // The fit checked between its nodes, where an interpolant's error peaks.
+  auto check = [&](const double* C, const std::vector<double>& mid, double& error) {
+    for (int i = 0; i < D; ++i) {
+      double T[41];
+      cheb::basis(std::cos(cheb::kPi * (i + 0.5) / D), D, T);
+      for (int e = 0; e < ne; ++e) {
+        double v = 0.0;
+        for (int j = 0; j <= D; ++j) v += T[j] * C[j * ne + e];
+        error = std::max(error, std::fabs(v - mid[static_cast<size_t>(i * ne + e)]));
+      }
+    }
+  };
   auto store = [&](const double* y, double* dst) {
     // [Phi | gamma] column-major from the integrator's [state | tangent columns].
     std::copy(y + n, y + n + n * n, dst);
@@ -125,41 +168,29 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
       store(integ.y(), &F[0]);  // node 0 is t = +1
       std::copy(F.begin(), F.begin() + ne, P.E.begin() + static_cast<long>(P.eidx(b, k)));
       double* C = &P.C[P.cidx(b, k)];
-      for (int j = 0; j <= D; ++j) {
-        double* cj = C + j * ne;
-        for (int e = 0; e < ne; ++e) cj[e] = 0.0;
-        for (int i = 0; i <= D; ++i) {
-          const double aji = A[static_cast<size_t>(j * (D + 1) + i)];
-          const double* fi = &F[static_cast<size_t>(i * ne)];
-          for (int e = 0; e < ne; ++e) cj[e] += aji * fi[e];
-        }
-      }
+      fit(F, C);
+      for (int i = 0; i <= D; ++i) invert(&F[static_cast<size_t>(i * ne)], &FI[static_cast<size_t>(i * ne)]);
+      for (int i = 0; i < D; ++i) invert(&Fm[static_cast<size_t>(i * ne)], &FIm[static_cast<size_t>(i * ne)]);
+      fit(FI, &P.CI[P.cidx(b, k)]);
       double* W = &P.W[P.widx(b, k)];
       for (int j = 0; j <= D; ++j)
-        for (int c = 0; c <= n; ++c) W[j * (n + 1) + c] = C[j * ne + c * n + w];
+        for (int c = 0; c <= n; ++c) W[c * (D + 1) + j] = C[j * ne + c * n + w];
       double* S = &P.S[P.sidx(b, k)];
       for (int c = 0; c <= n; ++c) {
         double wm = 0.0, wp = 0.0, rest = 0.0;
         for (int j = 0; j <= D; ++j) {
-          const double v = W[j * (n + 1) + c];
+          const double v = W[c * (D + 1) + j];
           wp += v;
           wm += (j % 2 ? -v : v);
           if (j >= 2) rest += std::fabs(v);
         }
         S[c] = wm;
         S[(n + 1) + c] = wp;
-        S[2 * (n + 1) + c] = rest + std::fabs(W[c] - 0.5 * (wp + wm)) + std::fabs(W[(n + 1) + c] - 0.5 * (wp - wm));
+        S[2 * (n + 1) + c] =
+            rest + std::fabs(W[c * (D + 1)] - 0.5 * (wp + wm)) + std::fabs(W[c * (D + 1) + 1] - 0.5 * (wp - wm));
       }
-      // The fit checked between its nodes, where an interpolant's error peaks.
-      for (int i = 0; i < D; ++i) {
-        double T[41];
-        cheb::basis(std::cos(cheb::kPi * (i + 0.5) / D), D, T);
-        for (int e = 0; e < ne; ++e) {
-          double v = 0.0;
-          for (int j = 0; j <= D; ++j) v += T[j] * C[j * ne + e];
-          P.fit_error = std::max(P.fit_error, std::fabs(v - Fm[static_cast<size_t>(i * ne + e)]));
-        }
-      }
+      check(C, Fm, P.fit_error);
+      check(&P.CI[P.cidx(b, k)], FIm, P.inverse_fit_error);
     }
   }
   P.rhs_evals = integ.stats().rhs_evals;
@@ -168,7 +199,8 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
 }  // namespace
 
 size_t PropagatorTable::bytes() const {
-  return sizeof(double) * (E.size() + C.size() + W.size() + cut.size()) + piece.size() * sizeof(int);
+  return sizeof(double) * (E.size() + C.size() + CI.size() + W.size() + S.size() + cut.size()) +
+         piece.size() * sizeof(int);
 }
 
 size_t PropagatorTable::hot_bytes() const { return sizeof(double) * (E.size() + S.size()); }
@@ -209,7 +241,11 @@ std::shared_ptr<const PropagatorTable> build_propagator(const Model& model, cons
   P->branches[kDriveContact + 1] = true;
   const double Om = model.params().Omega;
   const bool automatic = o.propagator_intervals == 0;
-  int m0 = automatic ? std::max(4, static_cast<int>(std::ceil(kTwoPi * fastest_rate(model) / Om))) : o.propagator_intervals;
+  // Clamped before the conversion: a slow mesh (or a NaN rate) would overflow int; past the limit
+  // make_cuts stops and the model is refused below.
+  const double m_auto = std::ceil(kTwoPi * fastest_rate(model) / Om);
+  int m0 = !automatic ? o.propagator_intervals
+                      : m_auto <= kMaxIntervals ? std::max(4, static_cast<int>(m_auto)) : kMaxIntervals + 1;
   const double fit_tol = std::max(100.0 * o.rtol, 1e-12);
   for (;;) {
     P->cut = make_cuts(model.stiffness(), kTwoPi / m0);
@@ -218,7 +254,7 @@ std::shared_ptr<const PropagatorTable> build_propagator(const Model& model, cons
       std::ostringstream os;
       os << "the stiffness waveform needs more than " << kMaxIntervals
          << " sub-intervals of the mesh period (its jumps and kinks are cuts); use method='dop853'";
-      refuse(os.str());
+      refuse_model(os.str());
     }
     const Stiffness& s = model.stiffness();
     P->piece.resize(static_cast<size_t>(P->M));
@@ -233,13 +269,15 @@ std::shared_ptr<const PropagatorTable> build_propagator(const Model& model, cons
       if (it != P->cut.end()) P->cut_is_jump[static_cast<size_t>(it - P->cut.begin())] = 1;
     }
     fill(*P, o);
-    if (P->fit_error <= fit_tol || !automatic) break;
+    // The inverse series only seed a Newton step on the forward ones (prop_load): they need not
+    // match the forward accuracy, only be close enough for that step to reach rounding.
+    if ((P->fit_error <= fit_tol && P->inverse_fit_error <= 1e-8) || !automatic) break;
     if (P->M >= kMaxIntervals) {
       std::ostringstream os;
       os << "the Chebyshev series of degree " << P->D << " miss the flow by " << P->fit_error << " (more than "
          << fit_tol << ") even on " << P->M
          << " sub-intervals of the mesh period: the stiffness waveform is too rough; use method='dop853'";
-      refuse(os.str());
+      refuse_model(os.str());
     }
     m0 = std::min(kMaxIntervals, 2 * std::max(m0, P->M));
   }
@@ -276,6 +314,24 @@ void series_k(const double* C, int D, const double* T, double* Pu) {
   for (int e = 0; e < NE; ++e) Pu[e] = acc[e];
 }
 
+// out = sum_j T_j C_j [z; last]: the series applied to one vector (no tangents). The D + 1
+// matrices of a sub-interval are one contiguous N x (N + 1)(D + 1) column-major matrix, so this is
+// one matrix-vector product with N accumulators (where the matrix sum keeps N (N + 1) of them, more
+// than the registers hold, and then applies it).
+template <int N>
+void apply_k(const double* C, int D, const double* T, const double* z, double last, double* out) {
+  double acc[N] = {};
+  for (int j = 0; j <= D; ++j) {
+    const double* Cj = C + j * N * (N + 1);
+    for (int c = 0; c < N; ++c) {
+      const double v = T[j] * z[c];
+      for (int r = 0; r < N; ++r) acc[r] += Cj[c * N + r] * v;
+    }
+    for (int r = 0; r < N; ++r) acc[r] += Cj[N * N + r] * (T[j] * last);
+  }
+  for (int r = 0; r < N; ++r) out[r] = acc[r];
+}
+
 template <int N>
 void affine_k(const double* E, const double* z, double* x) {
   double acc[N];
@@ -286,7 +342,7 @@ void affine_k(const double* E, const double* z, double* x) {
 }
 
 template <int N>
-void linear_k(const double* E, const double* Z, int m, double* X) {
+void linear_cols(const double* E, const double* Z, int m, double* X) {
   for (int q = 0; q < m; ++q) {
     double acc[N] = {};
     for (int c = 0; c < N; ++c)
@@ -295,13 +351,23 @@ void linear_k(const double* E, const double* Z, int m, double* X) {
   }
 }
 
+// The full tangent matrix (Lyapunov spectrum, monodromy) at a compile-time column count.
+template <int N>
+void linear_k(const double* E, const double* Z, int m, double* X) {
+  if (m == N) linear_cols<N>(E, Z, N, X);
+  else linear_cols<N>(E, Z, m, X);
+}
+
+// W holds the w3 row's coefficients column by column ((D + 1) per column of [Phi | gamma]), so
+// that the D + 1 coefficients are formed side by side (vectorised over j).
 template <int N>
 void w3_k(const double* W, int D, const double* z, double* w) {
-  for (int j = 0; j <= D; ++j) {
-    const double* row = W + j * (N + 1);
-    double s = row[N];
-    for (int c = 0; c < N; ++c) s += row[c] * z[c];
-    w[j] = s;
+  const int L = D + 1;
+  for (int j = 0; j < L; ++j) w[j] = W[N * L + j];
+  for (int c = 0; c < N; ++c) {
+    const double zc = z[c];
+    const double* col = W + c * L;
+    for (int j = 0; j < L; ++j) w[j] += col[j] * zc;
   }
 }
 
@@ -318,21 +384,32 @@ void w3_n(int n, const double* W, int D, const double* z, double* w) {
   n == 6 ? w3_k<6>(W, D, z, w) : w3_k<2>(W, D, z, w);
 }
 
-// z (and Z) with Phi z + gamma = x (Phi Z = X) for Pu = [Phi | gamma], at fixed size.
+// The virtual start z (and Z) of a sub-interval for the state y (and tangents Y) at u, from Pu and
+// Pi, the forward and inverse maps' series at u: z = Pi [y; 1], then one Newton step on the forward
+// series, so that Pu carries z to y to rounding, Z = Pi Y. Without the Newton step the inverse
+// series would leave their mismatch with the forward ones (about 1e-12): w3 right after a crossing
+// a hair on the wrong side of the boundary, and a bias at every crossing that a slowly contracting
+// attractor adds up (15 times the Poincare error at the bench point). The step replaces the LU
+// solve of the forward series that this took before, at a third of its cost.
 template <int N>
-void solve_start(const double* Pu, const double* y, int m, double* z) {
-  using Mat = Eigen::Matrix<double, N, N>;
-  using Vec = Eigen::Matrix<double, N, 1>;
-  const Mat Phi = Eigen::Map<const Mat>(Pu);
-  const Eigen::PartialPivLU<Mat> lu(Phi);
-  const Vec rhs = Eigen::Map<const Vec>(y) - Eigen::Map<const Vec>(Pu + N * N);
-  Eigen::Map<Vec> zs(z);
-  zs = lu.solve(rhs);
-  if (m > 0) {
-    using Tan = Eigen::Matrix<double, N, Eigen::Dynamic, 0, N, N>;
-    const Tan T = Eigen::Map<const Eigen::MatrixXd>(y + N, N, m);
-    Eigen::Map<Eigen::MatrixXd>(z + N, N, m) = lu.solve(T);
-  }
+void start_k(const double* Pu, const double* Pi, const double* y, int m, double* z) {
+  double z0[N], r[N], d[N];
+  affine_k<N>(Pi, y, z0);
+  affine_k<N>(Pu, z0, r);
+  for (int i = 0; i < N; ++i) r[i] = y[i] - r[i];
+  linear_cols<N>(Pi, r, 1, d);
+  for (int i = 0; i < N; ++i) z[i] = z0[i] + d[i];
+  if (m > 0) linear_k<N>(Pi, y + N, m, z + N);
+}
+
+template <int N>
+void start_vec(const double* C, const double* CI, int D, const double* T, const double* y, double* z) {
+  double z0[N], r[N], d[N];
+  apply_k<N>(CI, D, T, y, 1.0, z0);
+  apply_k<N>(C, D, T, z0, 1.0, r);
+  for (int i = 0; i < N; ++i) r[i] = y[i] - r[i];
+  apply_k<N>(CI, D, T, r, 0.0, d);
+  for (int i = 0; i < N; ++i) z[i] = z0[i] + d[i];
 }
 
 }  // namespace
@@ -344,7 +421,12 @@ void Flow::prop_eval(int b, double u, const double* z, double* out, double* Pu) 
   const int n = P.n, D = P.D;
   double T[41];
   cheb::basis(u, D, T);
-  series_n(n, &P.C[P.cidx(b, pk_)], D, T, Pu);
+  const double* C = &P.C[P.cidx(b, pk_)];
+  if (sys_.ntangent() == 0) {
+    n == 6 ? apply_k<6>(C, D, T, z, 1.0, out) : apply_k<2>(C, D, T, z, 1.0, out);
+    return;
+  }
+  series_n(n, C, D, T, Pu);
   affine_n(n, Pu, z, out);
   linear_n(n, Pu, z + n, sys_.ntangent(), out + n);
 }
@@ -358,11 +440,20 @@ void Flow::prop_load() {
   }
   const PropagatorTable& P = *ptab_;
   const int n = P.n, m = sys_.ntangent(), D = P.D;
-  double T[41], Pu[42];
+  double T[41], Pu[42], Pi[42];
   cheb::basis(pu_, D, T);
-  series_n(n, &P.C[P.cidx(sys_.mode + 1, pk_)], D, T, Pu);
-  if (n == 6) solve_start<6>(Pu, y_.data(), m, pz_.data());
-  else solve_start<2>(Pu, y_.data(), m, pz_.data());
+  const size_t c = P.cidx(sys_.mode + 1, pk_);
+  if (m == 0) {
+    // start_k's steps on the series applied to vectors: z0 = Pi [y; 1], r = y - Pu [z0; 1],
+    // z = z0 + Pi [r; 0].
+    if (n == 6) start_vec<6>(&P.C[c], &P.CI[c], D, T, y_.data(), pz_.data());
+    else start_vec<2>(&P.C[c], &P.CI[c], D, T, y_.data(), pz_.data());
+    return;
+  }
+  series_n(n, &P.C[c], D, T, Pu);
+  series_n(n, &P.CI[c], D, T, Pi);
+  if (n == 6) start_k<6>(Pu, Pi, y_.data(), m, pz_.data());
+  else start_k<2>(Pu, Pi, y_.data(), m, pz_.data());
 }
 
 // The first crossing in [lo, hi] that changes the branch, on the series of w3 for the virtual
@@ -489,7 +580,7 @@ void Flow::prop_run_to(double t_end, const double* times, int ntimes, SampleSink
       if (P.cut_is_jump[static_cast<size_t>(pk_)]) ++stops_;
       sys_.piece = P.piece[static_cast<size_t>(pk_)];
       pu_ = -1.0;
-      std::copy(y_.begin(), y_.end(), pz_.begin());
+      for (size_t i = 0; i < N; ++i) pz_[i] = y_[i];
     } else {
       prop_eval(sys_.mode + 1, u_stop, pz_.data(), y_.data(), pmat_.data());
       pu_ = u_stop;

@@ -11,10 +11,18 @@
 #include <memory>
 #include <vector>
 
+#include "gearcore/common/errors.hpp"
 #include "gearcore/integrate/integrator.hpp"
 #include "gearcore/model/model.hpp"
 
 namespace gearcore {
+
+// The propagator does not apply to this model (its stiffness waveform needs more sub-intervals than
+// the table allows): an InvalidArgument that IntegratorOptions::propagator_fallback may turn into
+// a dop853 integration. Bad options are plain InvalidArguments, never fallen back from.
+struct PropagatorRefused : InvalidArgument {
+  using InvalidArgument::InvalidArgument;
+};
 
 struct PropagatorTable {
   std::unique_ptr<Model> model;  // a copy: the table serves models with the same parameters only
@@ -31,13 +39,18 @@ struct PropagatorTable {
   // Chebyshev coefficients of [Phi(t) | gamma(t)] on sub-interval k, t in [-1, 1]: D + 1 matrices
   // n x (n + 1) per (b, k).
   std::vector<double> C;
-  // The w3 row of C, contiguous: (D + 1) x (n + 1) per (b, k) (what the certificate reads).
+  // Chebyshev coefficients of the inverse map [Phi(t)^-1 | -Phi(t)^-1 gamma(t)] (same layout as C):
+  // the virtual start of a sub-interval from a state inside it (after a crossing) without a solve.
+  std::vector<double> CI;
+  // The w3 row of C, contiguous: (n + 1) x (D + 1) per (b, k), the D + 1 coefficients of each
+  // column of [Phi | gamma] together (what the certificate reads).
   std::vector<double> W;
   // The cheap certificate's rows per (b, k), 3 (n + 1) values: w3 at t = -1 and t = +1 as rows
   // acting on [z; 1], then S_i = sum_j |R_ji| for the remainder R of the series after its chord,
   // so that |w3(t) - chord(t)| <= sum_i S_i |z_i| + S_n for the start state z.
   std::vector<double> S;
   double fit_error = 0.0;      // largest measured deviation of the series from the integration
+  double inverse_fit_error = 0.0;  // the same for the inverse map's series CI
   double build_seconds = 0.0;  // wall time of the precomputation
   long rhs_evals = 0;          // right-hand-side evaluations of the precomputation
 
@@ -45,7 +58,7 @@ struct PropagatorTable {
   size_t cidx(int b, int k) const { return (static_cast<size_t>(b) * M + k) * (D + 1) * n * (n + 1); }
   size_t widx(int b, int k) const { return (static_cast<size_t>(b) * M + k) * (D + 1) * (n + 1); }
   size_t sidx(int b, int k) const { return (static_cast<size_t>(b) * M + k) * 3 * (n + 1); }
-  // Bytes held by the matrices (E, C, W) and the cuts.
+  // Bytes held by the matrices (E, C, CI, W, S) and the cuts.
   size_t bytes() const;
   // Bytes touched by a sub-interval taken whole (E and W): the hot working set.
   size_t hot_bytes() const;  // E and S
