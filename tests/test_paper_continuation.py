@@ -27,11 +27,25 @@ def _distance(kind, mu):
     return float(np.min(np.abs(np.abs(cx) - 1.0))) if cx.size else np.inf
 
 
-# Measured (quick and full runs of the shipped preset): period doubling and Neimark-Sacker within
-# 7e-8 of the circle, folds within 1.2e-4 of +1. A fold's multiplier moves as the square root of the
-# distance in the parameter and Newton shooting drifts along the null direction there (the orbit is
-# located to 1e-7 rpm, which gives ~1e-4 in the multiplier), hence the wider fold tolerance.
-TOL = {"fold": 1e-3, "period-doubling": 1e-6, "neimark-sacker": 1e-6}
+def _signed(kind, mu):
+    """The test function whose zero makes the point special: the real multiplier nearest -1 plus 1
+    (period doubling), the modulus of the complex pair nearest the circle minus 1 (Neimark-Sacker)."""
+    if kind == "period-doubling":
+        real = mu[np.abs(mu.imag) <= 1e-9 * np.abs(mu)].real
+        return float(real[np.argmin(np.abs(real + 1.0))] + 1.0)
+    cx = mu[np.abs(mu.imag) > 1e-9 * np.abs(mu)]
+    return float(np.abs(cx[np.argmin(np.abs(np.abs(cx) - 1.0))]) - 1.0)
+
+
+# A fold's multiplier moves as the square root of the distance in the parameter and Newton shooting
+# drifts along the null direction there (the orbit is located to 1e-7 rpm, which gives ~1e-4 in the
+# multiplier; measured up to 1.2e-4): folds are checked to within 1e-3 of +1. A period doubling or
+# a Neimark-Sacker point is checked more strictly, without a tolerance on the multiplier that would
+# depend on how fast it moves with the parameter (measured: within 7e-8 of the circle over speed,
+# 1.2e-5 over K, where the multiplier moves ten times faster): its test function must change sign
+# between the located value -+ BRACKET (the location tolerance is 1e-6), and be near zero there.
+TOL = {"fold": 1e-3, "period-doubling": 1e-4, "neimark-sacker": 1e-4}
+BRACKET = {"rpm": 1e-3, "K": 1e-5}
 
 
 def test_located_points_are_special_by_an_independent_newton(paper_quick):
@@ -41,9 +55,15 @@ def test_located_points_are_special_by_an_independent_newton(paper_quick):
     for r in rows:
         if r["kind"] == "grazing":
             continue
-        f = gearcore.floquet(_model(r["param"], r["value"]), y0=np.array(r["state"]))
+        y0 = np.array(r["state"])
+        f = gearcore.floquet(_model(r["param"], r["value"]), y0=y0)
         assert f.converged, r
         assert _distance(r["kind"], f.multipliers) < TOL[r["kind"]], (r["param"], r["kind"], r["value"])
+        if r["kind"] != "fold":
+            eps = BRACKET[r["param"]]
+            side = [_signed(r["kind"], gearcore.floquet(_model(r["param"], r["value"] + d), y0=y0).multipliers)
+                    for d in (-eps, eps)]
+            assert side[0] * side[1] < 0, (r["param"], r["kind"], r["value"], side)
         # The saved multipliers are those of the orbit re-found here.
         saved = np.array(r["multipliers_real"]) + 1j * np.array(r["multipliers_imag"])
         assert np.sort(np.abs(saved)) == pytest.approx(np.sort(np.abs(f.multipliers)), abs=2e-3)
