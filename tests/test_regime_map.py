@@ -190,10 +190,11 @@ def test_a_chunk_lost_for_good_is_isolated_and_resumed(cluster, reference, tmp_p
 
 
 # The Ctrl-C tests time the uninterrupted map in the same run (it is also the reference the resumed
-# map must equal), send SIGINT at 5 % of it and require the interrupted run to end within a further
-# 20 %: a map that ignored Ctrl-C would need the remaining 95 %, on any machine. The interrupt is
-# polled inside each point's integration, so the latency is one step, not one chunk.
-CTRL_C_TRANSIENT = 5000   # about 3-6 s here for the 96 points
+# map must equal). The interrupted run gets SIGINT once its store exists (the map is under way, not
+# still being set up) plus 5 % of that time, and must end within 20 % of it after the signal: a map
+# that ignored Ctrl-C would need the remaining 95 %, on any machine. The interrupt is polled inside
+# each point's integration, so the latency is one step, not one chunk.
+CTRL_C_TRANSIENT = 20000   # about 5-20 s here for the 96 points
 CTRL_C_AT = 0.05
 CTRL_C_WITHIN = 0.2
 
@@ -205,15 +206,26 @@ def _timed(run):
 
 
 def _interrupted(run, full, store):
-    timer = threading.Timer(CTRL_C_AT * full, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
-    start = time.monotonic()
+    """(seconds from SIGINT to the end of ``run``, finished chunks in the store)."""
+    sent = []
+    done = threading.Event()
+
+    def interrupt():
+        while not os.path.exists(store) and not done.is_set():
+            time.sleep(0.001)
+        if not done.wait(CTRL_C_AT * full):
+            sent.append(time.monotonic())
+            os.kill(os.getpid(), signal.SIGINT)
+
+    thread = threading.Thread(target=interrupt, daemon=True)
+    thread.start()
     try:
         with pytest.raises(KeyboardInterrupt, match="resume=True"):
             run()
     finally:
-        timer.cancel()
-    return time.monotonic() - start, _done_chunks(store)
+        done.set()
+        thread.join()
+    return time.monotonic() - sent[0], _done_chunks(store)
 
 
 @needs_zarr
@@ -224,7 +236,7 @@ def test_ctrl_c_stops_a_distributed_run_and_leaves_a_resumable_store(cluster, tm
     kw = dict(KILL_KW, transient=CTRL_C_TRANSIENT, store=store, progress=False)
     full, reference = _timed(lambda: regime_map(*args, client=client, **dict(kw, store=None)))
     elapsed, partial = _interrupted(lambda: regime_map(*args, client=client, **kw), full, store)
-    assert elapsed < CTRL_C_AT * full + CTRL_C_WITHIN * full, (elapsed, full)
+    assert elapsed < CTRL_C_WITHIN * full, (elapsed, full)
     assert partial < 8
     r = regime_map(*args, resume=True, client=client, **kw)
     assert r.settings["computed_chunks"] == 8 - partial and r.done.all()
@@ -318,7 +330,7 @@ def test_ctrl_c_stops_cleanly_and_leaves_a_resumable_store(tmp_path):
     kw = dict(KILL_KW, transient=CTRL_C_TRANSIENT, store=store, progress=False, threads=2)
     full, reference = _timed(lambda: regime_map(*args, **dict(kw, store=None)))
     elapsed, partial = _interrupted(lambda: regime_map(*args, **kw), full, store)
-    assert elapsed < CTRL_C_AT * full + CTRL_C_WITHIN * full, (elapsed, full)
+    assert elapsed < CTRL_C_WITHIN * full, (elapsed, full)
     assert partial < 8
     r = regime_map(*args, resume=True, **kw)
     assert r.settings["computed_chunks"] == 8 - partial and r.done.all()
