@@ -37,3 +37,13 @@ def test_saved_period2_branches_are_period2_orbits(paper_quick):
 def test_stable_parts():
     assert stable_parts([1.0, 2.0, 3.0, 2.5, 2.0], [False, True, True, False, True]) == [(2.0, 3.0), (2.0, 2.0)]
     assert stable_parts([1.0, 2.0], [False, False]) == []
+
+
+def test_a_loop_followed_round_twice_is_listed_once():
+    from gearcore.paper_period2 import _fmt_folds, _fmt_parts
+
+    # The stable runs and folds of a closed branch met on two turns, a step apart.
+    assert _fmt_parts([(1091.5, 1092.7), (1125.3, 1126.3), (1091.4, 1092.9), (1093.0, 1093.0)]) == \
+        "1091.4-1092.9, 1093, 1125.3-1126.3"
+    assert _fmt_folds([1093.5028862, 1082.3702443, 1093.5028863, 1082.37024436]) == "1082.37, 1093.5"
+    assert _fmt_parts([]) == "none" and _fmt_folds([]) == "none"

@@ -95,7 +95,20 @@ def _criticality(r, p, q):
 
 
 def _fmt_parts(parts):
-    return ", ".join(f"{a:.5g}-{b:.5g}" if b > a else f"{a:.5g}" for a, b in parts) or "none"
+    # A branch that closes into a loop is followed round it until the step limit: its stable runs
+    # repeat, shifted by the step, so the table shows their union.
+    merged = []
+    for a, b in sorted(parts):
+        if merged and a <= merged[-1][1]:
+            merged[-1][1] = max(merged[-1][1], b)
+        else:
+            merged.append([a, b])
+    return ", ".join(f"{a:.5g}-{b:.5g}" if b > a else f"{a:.5g}" for a, b in merged) or "none"
+
+
+def _fmt_folds(folds):
+    # The same fold met again on each turn round a loop, listed once (to the table's 6 digits).
+    return ", ".join(f"{f:.6g}" for f in sorted({float(f"{f:.6g}") for f in folds})) or "none"
 
 
 def section(run):
@@ -146,7 +159,7 @@ def section(run):
             folds = [s.value for s in fold_pts]
             start = msg
             rows.append((f"{value:.6g}", start, f"{q.values.min():.5g}-{q.values.max():.5g}", _fmt_parts(parts),
-                         ", ".join(f"{f:.6g}" for f in folds) or "none", q.reason))
+                         _fmt_folds(folds), q.reason))
             records.append({"param": param, "period_doubling": value, "start": start, "stable_parts": parts,
                             "folds": folds, "fold_states": [s.state.tolist() for s in fold_pts],
                             "values": q.values.tolist(), "states": q.states.tolist(),
