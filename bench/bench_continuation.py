@@ -1,6 +1,7 @@
 # Benchmark: a 300-point period-1 branch of the paper's drive (gearcore.presets.paper()) over
 # 500-3000 rpm by gearcore.continuation, with multipliers and w3 extremes (target: under 30 s),
-# against a 300-point up-sweep with Floquet multipliers of the same interval, timed in the same run.
+# against a 300-point up-sweep with Floquet multipliers of the same interval, timed in the same run;
+# and the whole range covered as the report covers it (segments seeded from a sweep's orbits).
 """Usage: python bench/bench_continuation.py [--points 300] [--repeat 1]
 
 Prints the wall time of each contender, the ratio, where the branch got to and its special
@@ -51,6 +52,22 @@ def main():
               f"{r.settings['evaluations']} corrector evaluations; stopped: {r.reason}; "
               f"special: {kinds}; orbit check failures: {bad}")
         ok &= r.values.size == a.points and bad == 0 and t < a.target
+    # One branch winds through folds and does not cross the range in 300 points; the report
+    # continues it in segments seeded from a 101-point up-sweep's period-1 orbits.
+    from gearcore.paper_continuation import branch_segments, coverage
+
+    def segmented():
+        seeds = gearcore.bifurcation(system, "rpm", np.linspace(500.0, 3000.0, 101), start="up",
+                                     transient=300, samples=32, floquet=True)
+        return branch_segments(system, seeds, seeds=10, max_steps=400)
+
+    t, (segments, failures) = timed(a.repeat, segmented)
+    frac, gaps = coverage(segments, 500.0, 3000.0)
+    points = sum(r.values.size for _, r in segments)
+    print(f"  segmented branch 500-3000 rpm (101-point seeding sweep included): {t:7.2f} s, "
+          f"{len(segments)} segments, {points} points, coverage {100 * frac:.1f} %, gaps {gaps}, "
+          f"segments that could not start: {len(failures)}")
+    ok &= t < a.target
     print("PASS" if ok else "FAIL")
     return 0 if ok else 1
 
