@@ -18,7 +18,7 @@ from .progress import progress_callback
 from .system import GearSystem
 
 __all__ = ["BifurcationResult", "REGIMES", "STARTS", "SweepSettings", "bifurcation", "model_builder",
-           "run_sweep", "sweep_settings"]
+           "run_sweep", "sweep_settings", "sweep_settings_of"]
 
 # Contact regime codes of BifurcationResult.regime.
 REGIMES = {
@@ -91,6 +91,41 @@ class SweepSettings:
         o.floquet_options = fo
         o.integrator = self.integrator.to_core()
         return o
+
+
+# The keywords every public sweep function (bifurcation, regime_map, stream_bifurcation) takes and
+# hands on unchanged: one list, so that the functions cannot drift apart in what they forward.
+SWEEP_KEYWORDS = ("transient", "samples", "max_period", "period_tol", "range_samples", "lyapunov",
+                  "lyapunov_periods", "renormalize", "floquet", "floquet_n", "floquet_tol",
+                  "floquet_max_iter", "imag_tol")
+INTEGRATOR_KEYWORDS = ("method", "rtol", "atol", "max_steps", "max_step", "bound")
+
+
+def sweep_settings_of(arguments):
+    """The checked :class:`SweepSettings` of a sweep function's arguments.
+
+    ``arguments`` is the mapping of the caller's keyword arguments (its ``locals()`` before it
+    rebinds any of them): the ``SWEEP_KEYWORDS``, the ``INTEGRATOR_KEYWORDS`` and ``integrator``.
+    A method left as None is the sweeps' default (the propagator, ``SWEEP_METHOD``). ValueError
+    naming the argument, as :func:`sweep_settings`.
+
+    Returns
+    -------
+    SweepSettings
+        The validated settings, with the integrator options folded in.
+
+    Examples
+    --------
+    >>> args = dict(transient=10, samples=32, max_period=16, period_tol=1e-4, range_samples=16,
+    ...             lyapunov=False, lyapunov_periods=500, renormalize=1, floquet=False, floquet_n=1,
+    ...             floquet_tol=1e-10, floquet_max_iter=40, imag_tol=1e-9, integrator=None,
+    ...             method=None, rtol=None, atol=None, max_steps=None, max_step=None, bound=None)
+    >>> sweep_settings_of(args).transient
+    10
+    """
+    integ = integrator_options(arguments["integrator"], default_method=SWEEP_METHOD,
+                               **{k: arguments[k] for k in INTEGRATOR_KEYWORDS})
+    return sweep_settings(integrator=integ, **{k: arguments[k] for k in SWEEP_KEYWORDS})
 
 
 def sweep_settings(*, transient=300, samples=64, max_period=16, period_tol=1e-4, range_samples=16,
@@ -474,14 +509,7 @@ def bifurcation(model_or_system, param, values, *, rpm=None, transient=300, samp
         dim = 2 * getattr(model_or_system, "dof", 3)
         check_memory(f"bifurcation: {values.size} values x {int(samples)} samples",
                      2.0 * values.size * samples * dim * 8, max_memory)
-    settings = sweep_settings(
-        transient=transient, samples=samples, max_period=max_period, period_tol=period_tol,
-        range_samples=range_samples, lyapunov=lyapunov, lyapunov_periods=lyapunov_periods,
-        renormalize=renormalize, floquet=floquet, floquet_n=floquet_n, floquet_tol=floquet_tol,
-        floquet_max_iter=floquet_max_iter, imag_tol=imag_tol,
-        integrator=integrator_options(integrator, default_method=SWEEP_METHOD, method=method,
-                                      rtol=rtol, atol=atol, max_steps=max_steps,
-                                      max_step=max_step, bound=bound))
+    settings = sweep_settings_of(locals())
     models = []
     for i, v in enumerate(values):
         try:

@@ -13,10 +13,9 @@ from .._docstrings import figure_doc
 from .._result import ResultMixin
 from .._validate import flag, integer, real, vector
 from ..model import Model
-from ..options import SWEEP_METHOD, integrator_options
 from ..progress import Progress
 from ..sweep import STATUS as _STATUS
-from ..sweep import _settings, sweep_settings
+from ..sweep import _settings, sweep_settings_of
 from ..system import GearSystem
 from .chunk import _fields, _run_local
 from .cluster import _run_distributed
@@ -251,13 +250,7 @@ def regime_map(model_or_system, x, y, *, rpm=None, transient=300, samples=64, ma
     row = _row_builder(model_or_system, x_name, y_name, rpm)
     for name, value in (("poincare", poincare), ("resume", resume), ("progress", progress)):
         flag(name, value)
-    sweep = sweep_settings(
-        transient=transient, samples=samples, max_period=max_period, period_tol=period_tol,
-        range_samples=range_samples, lyapunov=lyapunov, lyapunov_periods=lyapunov_periods,
-        renormalize=renormalize, floquet=floquet, floquet_n=floquet_n, floquet_tol=floquet_tol,
-        floquet_max_iter=floquet_max_iter, imag_tol=imag_tol,
-        integrator=integrator_options(integrator, default_method=SWEEP_METHOD, method=method, rtol=rtol, atol=atol,
-                                      max_steps=max_steps, max_step=max_step, bound=bound))
+    sweep = sweep_settings_of(locals())
     nthreads = 0 if threads is None else integer("threads", threads, minimum=1, maximum=4096)
     chunk_size = integer("chunk_size", chunk_size, minimum=1, maximum=10_000_000)
     retries = integer("retries", retries, minimum=0, maximum=1000)
