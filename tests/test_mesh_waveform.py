@@ -163,3 +163,48 @@ def test_a_contact_change_past_the_last_sample_is_found():
     short = contact_change_phases(mesh_stiffness(paper_pair(), phases=np.linspace(0.5, 5.6, 400)))
     assert full.size == 4
     np.testing.assert_allclose(short, full, rtol=0, atol=1e-11)
+
+
+def _heavy_paper_mesh():
+    # 1.55 MW at 1500 rpm: the next pair engages 0.0045 rad before the last one leaves, a triple
+    # contact narrower than the 720 samples' spacing (0.0087 rad), so both changes fall between the
+    # same two samples.
+    pair = paper_pair()
+    torque = 1.55e6 / (TWO_PI * 1500.0 / 60.0)
+    return mesh_stiffness(pair, load=torque / pair.pinion.base_radius)
+
+
+def test_two_contact_changes_between_the_same_two_samples_are_both_found():
+    mesh = _heavy_paper_mesh()
+    ph = contact_change_phases(mesh)
+    assert ph.size == 4 and np.min(np.diff(ph)) < TWO_PI / 720
+    # Besides the theoretical path ends, each is a change of the loaded set, seen on both sides.
+    theoretical = np.array([0.0, TWO_PI * ((mesh.contact_ratio - 1.0) % 1.0)])
+    extra = [b for b in ph if np.min(np.abs(theoretical - b)) > 1e-9]
+    assert len(extra) == 2
+    for b in extra:
+        share = np.asarray(mesh.evaluate([b - 1e-11, b + 1e-11])["load_share"]).reshape(2, -1)
+        assert np.any((share[0] > 0) != (share[1] > 0)), b
+    k = mesh.to_chebyshev()
+    rng = np.random.default_rng(5)
+    phases = rng.uniform(0.0, TWO_PI, 3000)
+    exact = mesh.evaluate(phases)["stiffness"]
+    assert np.max(np.abs(k(phases) - exact) / exact) < 2e-8
+
+
+def test_a_missed_contact_change_is_isolated_by_halving(monkeypatch):
+    # With the located breaks withheld but the path ends (a pair loaded for less than a sample
+    # spacing would be missed like this), the kinks sit inside pieces: those do not converge by
+    # max_degree and are halved until they do. The series still matches the energy method.
+    import gearcore.mesh_waveform as mw
+
+    mesh = _heavy_paper_mesh()
+    eps = mesh.contact_ratio
+    monkeypatch.setattr(mw, "contact_change_phases",
+                        lambda m: np.array([0.0, TWO_PI * ((eps - 1.0) % 1.0)]))
+    k = mw.chebyshev_waveform(mesh)
+    assert 4 < k.params["breaks"].size <= 64
+    rng = np.random.default_rng(6)
+    phases = rng.uniform(0.0, TWO_PI, 3000)
+    exact = mesh.evaluate(phases)["stiffness"]
+    assert np.max(np.abs(k(phases) - exact) / exact) < 2e-8

@@ -17,6 +17,8 @@ from ._validate import integer, real
 __all__ = ["contact_change_phases", "chebyshev_waveform"]
 
 _TWO_PI = 2.0 * np.pi
+_MIN_PIECE = 1e-7   # rad: the narrowest piece halving may make
+_MAX_PIECES = 64    # halving stops there: an unreachable tol must not multiply the pieces without end
 
 
 def _loaded_pattern(mesh, phases):
@@ -44,7 +46,9 @@ def contact_change_phases(mesh):
 
     Notes
     -----
-    Two changes closer than the sample spacing of ``mesh`` are not resolved (use more points).
+    Several changes between two samples are all found when the loaded set differs between the two
+    samples; changes that restore it within one sample spacing (a pair loaded for less than that)
+    are not, and :func:`chebyshev_waveform` halves the piece that holds one.
     """
     eps = float(mesh.contact_ratio)
     breaks = {0.0}
@@ -59,16 +63,24 @@ def contact_change_phases(mesh):
         p = p[p <= top]
         pat = _loaded_pattern(mesh, p)
         for i in np.nonzero(np.any(pat[1:] != pat[:-1], axis=1))[0]:
-            lo, hi = float(p[i]), float(p[i + 1])
+            start, end = float(p[i]), float(p[i + 1])
             left = pat[i]
-            # Multisection: 32 sub-intervals a round, a factor 32 closer each time.
-            while hi - lo > 4.0 * np.finfo(float).eps * max(1.0, hi):
-                grid = np.linspace(lo, hi, 33)
-                pg = _loaded_pattern(mesh, grid[1:-1])
-                changed = np.nonzero(np.any(pg != left, axis=1))[0]
-                j = int(changed[0]) + 1 if changed.size else 32
-                lo, hi = float(grid[j - 1]), float(grid[j])
-            breaks.add(0.5 * (lo + hi))
+            # Several changes can fall between two samples (a short triple contact under a heavy
+            # load: one pair engages, another leaves): after each located change the search goes on
+            # from it until the pattern is the right-hand sample's.
+            while np.any(left != pat[i + 1]):
+                lo, hi = start, end
+                # Multisection: 32 sub-intervals a round, a factor 32 closer each time.
+                while hi - lo > 4.0 * np.finfo(float).eps * max(1.0, hi):
+                    grid = np.linspace(lo, hi, 33)
+                    pg = _loaded_pattern(mesh, grid[1:-1])
+                    changed = np.nonzero(np.any(pg != left, axis=1))[0]
+                    j = int(changed[0]) + 1 if changed.size else 32
+                    lo, hi = float(grid[j - 1]), float(grid[j])
+                breaks.add(0.5 * (lo + hi))
+                if hi >= end:
+                    break
+                start, left = hi, _loaded_pattern(mesh, [hi])[0]
     out = np.array(sorted(breaks))
     # Drop breaks within rounding of one another (a kink that falls on a theoretical path end).
     keep = np.append(True, np.diff(out) > 1e-12 * _TWO_PI)
@@ -101,19 +113,21 @@ def chebyshev_waveform(mesh, tol=1e-9, max_degree=96):
         Relative truncation tolerance: on each piece the dropped tail of the series sums to at
         most ``tol`` times the mean stiffness (default 1e-9).
     max_degree : int
-        Largest degree of a piece (default 96); a piece that has not converged by then raises.
+        Largest degree of a piece (default 96); a piece that has not converged by then is halved
+        until its halves converge (a contact change the samples missed), and raises when it is
+        narrower than 1e-7 rad (a jump) or the pieces would pass 64.
 
     Returns
     -------
     Stiffness
         Kind ``"chebyshev"`` in N/m (``.normalized()`` for :class:`gearcore.Model`), breaks at
-        :func:`contact_change_phases`.
+        :func:`contact_change_phases` (and where a piece was halved).
 
     Raises
     ------
     ValueError
-        Naming ``tol`` or ``max_degree`` when out of range, or ``max_degree`` when a piece does
-        not converge within it.
+        Naming ``tol`` or ``max_degree`` when out of range, or ``max_degree`` when a piece of
+        1e-7 rad still does not converge within it.
 
     Notes
     -----
@@ -128,24 +142,38 @@ def chebyshev_waveform(mesh, tol=1e-9, max_degree=96):
     breaks = contact_change_phases(mesh)
     ends = np.append(breaks[1:], _TWO_PI)
     scale = abs(float(np.mean(mesh.stiffness)))
-    rows = []
-    for a, b in zip(breaks, ends):
+    rows, cuts = [], []
+    # A piece that has not converged by max_degree holds a change of the contact the samples did not
+    # resolve (a kink between two of them): it is halved, as chebfun splits, until each half
+    # converges; a piece narrower than _MIN_PIECE (a jump, not a kink) is an error.
+    pending = list(zip(breaks, ends))[::-1]
+    while pending:
+        a, b = pending.pop()
         n = 16
         while True:
             n = min(n, max_degree + 1)
             x = 0.5 * (a + b) + 0.5 * (b - a) * _chebyshev_nodes(n)
             c = _coefficients(np.asarray(mesh.evaluate(x)["stiffness"], dtype=float))
             tail = np.abs(c[-max(2, n // 4):])
-            if np.max(tail) <= tol * scale:
+            if np.max(tail) <= tol * scale or n > max_degree:
                 break
-            if n > max_degree:
-                raise ValueError(f"max_degree: the piece [{a:.6g}, {b:.6g}) rad has not converged to "
-                                 f"tol = {tol:g} at degree {max_degree} (tail {np.max(tail) / scale:.2g})")
             n *= 2
+        if np.max(tail) > tol * scale:
+            if b - a < _MIN_PIECE or len(rows) + len(pending) >= _MAX_PIECES:
+                raise ValueError(f"max_degree: the piece [{a:.6g}, {b:.6g}) rad has not converged to "
+                                 f"tol = {tol:g} at degree {max_degree} (tail {np.max(tail) / scale:.2g}), "
+                                 f"and halving it (to {_MAX_PIECES} pieces, or {_MIN_PIECE:g} rad) does not help: "
+                                 "a jump the contact changes do not explain, or a tol the degree cannot reach; "
+                                 "waveform = 'table' takes the samples as they are")
+            mid = 0.5 * (a + b)
+            pending.extend([(mid, b), (a, mid)])
+            continue
         # Cut the tail: the dropped coefficients bound the change anywhere on the piece (|T_k| <= 1).
         dropped = np.cumsum(np.abs(c[::-1]))[::-1]
         keep = int(np.searchsorted(-dropped, -tol * scale, side="left"))
         rows.append(c[:max(keep, 1)])
+        cuts.append(a)
+    breaks = np.array(cuts)
     width = max(r.size for r in rows)
     coef = np.zeros((len(rows), width))
     for i, r in enumerate(rows):
