@@ -54,6 +54,23 @@ def classes_of(result):
     return np.array([class_of(p, s, l) for p, s, l in zip(result.period, result.status, lyap)])
 
 
+def in_interval(values, lo, hi):
+    """Whether ``values`` lie in the paper's stated interval [lo, hi], with a margin of 1e-9 for the
+    rounding of grid values (a grid point on an end belongs to the interval).
+
+    Returns
+    -------
+    bool or ndarray of bool
+        Elementwise for an array.
+
+    Examples
+    --------
+    >>> in_interval(1070.0 + 1e-12, 500.0, 1070.0)
+    True
+    """
+    return (values >= lo - 1e-9) & (values <= hi + 1e-9)
+
+
 def regime_table(values, classes, intervals):
     """For each stated interval: the grid points inside it, what gearcore finds there and the
     fraction that agrees. Returns (rows, overall), rows = [(lo, hi, paper_class, n, found, frac)].
@@ -78,7 +95,7 @@ def regime_table(values, classes, intervals):
     rows = []
     agree = total = 0
     for lo, hi, want in intervals:
-        inside = (values >= lo - 1e-9) & (values <= hi + 1e-9)
+        inside = in_interval(values, lo, hi)
         n = int(inside.sum())
         got = classes[inside]
         uniq, counts = np.unique(got, return_counts=True) if n else ([], [])

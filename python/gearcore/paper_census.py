@@ -15,13 +15,14 @@ import time
 import numpy as np
 
 from .attractors import attractors
-from .classify import class_of
+from .classify import class_of, in_interval
 
 __all__ = ["census_locations", "coexistence", "paper_class"]
 
 
 def paper_class(intervals, value):
-    """The paper's stated class at ``value`` ("-" between its intervals).
+    """The paper's stated class at ``value`` ("-" between its intervals), by the interval rule of
+    the regime tables (:func:`gearcore.classify.in_interval`).
 
     Returns
     -------
@@ -33,7 +34,7 @@ def paper_class(intervals, value):
     'P2'
     """
     for lo, hi, c in intervals:
-        if lo - 1e-9 <= value <= hi + 1e-9:
+        if in_interval(value, lo, hi):
             return c
     return "-"
 
@@ -118,6 +119,7 @@ def section(run):
     loc, att = {k: [] for k in ("param", "value", "paper", "primary", "diverged", "failed")}, \
         {k: [] for k in ("loc", "period", "fraction", "lyapunov", "regime", "stable")}
     table = []
+    classes = {"rpm": classes_of(sp), "K": classes_of(ks)}
     for i, (param, value) in enumerate(locs):
         sweep, intervals = (sp, PAPER_SPEED) if param == "rpm" else (ks, PAPER_K)
         k = int(np.argmin(np.abs(sweep.values - value)))
@@ -127,18 +129,17 @@ def section(run):
         c = attractors(system, rpm=value if param == "rpm" else K_SWEEP_RPM, starts=starts,
                        initial=initial, transient=transient, samples=st.samples,
                        lyapunov_periods=st.lyapunov_periods, method=run.method, threads=run.threads)
-        primary, want = str(classes_of(sweep)[k]), paper_class(intervals, value)
+        primary, want = str(classes[param][k]), paper_class(intervals, value)
         for key, val in (("param", param), ("value", value), ("paper", want), ("primary", primary),
                          ("diverged", c.diverged), ("failed", c.failed)):
             loc[key].append(val)
-        for a in c.attractors:
+        stable = [-1 if a.stable is None else int(a.stable) for a in c.attractors]
+        for a, s in zip(c.attractors, stable):
             for key, val in (("loc", i), ("period", a.period), ("fraction", a.fraction),
-                             ("lyapunov", a.lyapunov), ("regime", a.regime),
-                             ("stable", -1 if a.stable is None else int(a.stable))):
+                             ("lyapunov", a.lyapunov), ("regime", a.regime), ("stable", s)):
                 att[key].append(val)
         rows = coexistence([a.period for a in c.attractors], [a.lyapunov for a in c.attractors],
-                           [a.fraction for a in c.attractors],
-                           [-1 if a.stable is None else int(a.stable) for a in c.attractors])
+                           [a.fraction for a in c.attractors], stable)
         among = "-" if want == "-" else ("yes" if want in [r[0] for r in rows] else "no")
         table.append((param, f"{value:g}", want, primary, f"{sweep.values[k]:g}", _text(rows, c.diverged, c.failed),
                       among))

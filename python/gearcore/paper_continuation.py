@@ -23,10 +23,15 @@ from .plot_continuation import plot_continuation
 __all__ = ["branch_segments", "coverage", "paper_transitions", "special_rows"]
 
 
+def _seedable(sweep):
+    """Indices of the sweep points where Newton found the period-1 orbit (a segment can start)."""
+    return np.flatnonzero(np.asarray(sweep.floquet_converged, dtype=bool)
+                          & np.all(np.isfinite(sweep.floquet_orbit), axis=1))
+
+
 def _seed_indices(sweep, seeds):
     """Sweep points nearest to ``seeds`` evenly spaced targets where Newton found the orbit."""
-    ok = np.flatnonzero(np.asarray(sweep.floquet_converged, dtype=bool)
-                        & np.all(np.isfinite(sweep.floquet_orbit), axis=1))
+    ok = _seedable(sweep)
     if ok.size == 0:
         return []
     v = sweep.values
@@ -90,7 +95,7 @@ def branch_segments(system, sweep, *, seeds, max_steps, rpm=None):
             run(idx[j + 1], b, reached)
     # One more pass seeded inside each gap that is left (from the converged sweep point nearest
     # its middle), up to its upper and down to its lower end.
-    ok = np.flatnonzero(np.asarray(sweep.floquet_converged, dtype=bool))
+    ok = _seedable(sweep)
     for a, b in coverage(segments, lo, hi)[1]:
         inside = ok[(v[ok] > a) & (v[ok] < b)]
         if inside.size:

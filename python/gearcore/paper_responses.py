@@ -44,8 +44,9 @@ def class_speeds(values, classes):
     return sorted(((c, k, n, count[c]) for c, (k, n) in best.items()), key=lambda q: (-q[3], q[0]))
 
 
-def section(run):
-    """One response figure per class of the speed sweep, continued from the sweep's final state at
+def section(run, classes):
+    """One response figure per class of the speed sweep (``classes``: its classes, as the regime
+    table has them), continued from the sweep's final state at
     the chosen speed (so it shows the attractor the sweep classified, not one reached from rest).
 
     Returns
@@ -55,13 +56,12 @@ def section(run):
 
     Examples
     --------
-    >>> shown = section(run)  # doctest: +SKIP
+    >>> shown = section(run, classes)  # doctest: +SKIP
     """
-    from .paper import classes_of
     from .plotting import plot_response
 
     sp, st = run.results["sweep_rpm"], run.st
-    found = class_speeds(sp.values, classes_of(sp))
+    found = class_speeds(sp.values, classes)
     picks = found[:_MAX_FIGURES]
     run.rep.h(2, "A response of each class the speed sweep finds")
     run.rep.p("For each class of the speed sweep (regime table above), the middle of its longest run of grid "
