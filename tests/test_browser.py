@@ -3,14 +3,12 @@
 # must decode (naturalWidth > 0), nothing may fail while loading (exceptions, console errors,
 # failed requests), no table may be wider than the screen, every local link must point at a file,
 # and a full-page screenshot (saved under the tmp dir) must not be blank.
-import json
 import os
 import pathlib
 import subprocess
 import sys
 import urllib.parse
 
-import numpy as np
 import pytest
 
 from chromium import Chromium, find_chromium

@@ -173,8 +173,6 @@ def test_response_plots_draw_the_results_arrays(response):
 
 
 def test_bifurcation_diagram_scales_to_the_bulk_and_marks_the_outliers():
-    import types
-
     import matplotlib.pyplot as plt
     from gearcore.plotting import _robust_ylim
 

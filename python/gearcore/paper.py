@@ -306,7 +306,7 @@ def _mesh_stiffness_section(run):
 
 def _speed_sweep(run):
     """Figs. 6, 7, 17 and the regime tables over speed; returns (speeds, classes)."""
-    from .plotting import plot_bifurcation, plot_floquet_max, plot_lyapunov
+    from .plotting import plot_floquet_max, plot_lyapunov
 
     rep = run.rep
     speeds = np.arange(500.0, 3000.0 + 1e-9, run.st.speed_step)
@@ -409,7 +409,7 @@ def _speed_multipliers(run):
 
 def _k_sweep(run):
     """Figs. 11, 12, 19 and the regime tables over K."""
-    from .plotting import plot_bifurcation, plot_floquet_max, plot_lyapunov
+    from .plotting import plot_floquet_max, plot_lyapunov
 
     rep = run.rep
     Ks = np.round(np.arange(1.0, 10.0 + 1e-9, run.st.k_step), 10)
@@ -572,7 +572,7 @@ def reproduce(out, *, quick=False, threads=None, method="propagator", progress=T
     speeds, classes = _speed_sweep(run)
     _computed_speed_sweep(run, speeds)
     run.timed("responses over speed", _speed_responses, run, speeds, classes)
-    run.timed("responses of the sweep's classes", paper_responses.section, run)
+    run.timed("responses of the sweep's classes", paper_responses.section, run, classes)
     run.timed("multipliers over speed", _speed_multipliers, run)
     _k_sweep(run)
     run.timed("responses and multipliers over K", _k_responses_and_multipliers, run)
