@@ -35,22 +35,12 @@ py::array_t<std::complex<double>> complex_array(const std::vector<std::complex<d
 }
 
 py::dict floquet_dict(const FloquetResult& r, int n) {
-  py::dict d;
-  d["orbit"] = py::array_t<double>(static_cast<py::ssize_t>(r.orbit.size()), r.orbit.data());
-  d["multipliers"] = complex_array(r.multipliers);
-  d["monodromy"] = matrix(r.monodromy, n);
-  d["max_modulus"] = r.max_modulus;
-  d["stable"] = r.stable;
-  d["n_unstable"] = r.n_unstable;
-  d["bifurcation"] = std::string(bifurcation_name(r.bifurcation));
-  d["converged"] = r.converged;
-  d["residual"] = r.residual;
-  d["iterations"] = r.iterations;
-  d["guess"] = r.guess;
-  d["message"] = r.message;
-  d["impacts"] = r.impacts;
-  d["status"] = r.status;
-  return d;
+  return py::dict("orbit"_a = py::array_t<double>(static_cast<py::ssize_t>(r.orbit.size()), r.orbit.data()),
+                  "multipliers"_a = complex_array(r.multipliers), "monodromy"_a = matrix(r.monodromy, n),
+                  "max_modulus"_a = r.max_modulus, "stable"_a = r.stable, "n_unstable"_a = r.n_unstable,
+                  "bifurcation"_a = std::string(bifurcation_name(r.bifurcation)), "converged"_a = r.converged,
+                  "residual"_a = r.residual, "iterations"_a = r.iterations, "guess"_a = r.guess,
+                  "message"_a = r.message, "impacts"_a = r.impacts, "status"_a = r.status);
 }
 
 }  // namespace
@@ -61,19 +51,13 @@ void register_analysis(py::module_& m) {
       [](const Model& model, const LyapunovOptions& o) {
         LyapunovResult r = without_gil([&](Interrupt* interrupt) { return lyapunov(model, o, interrupt); });
         const auto m_ = static_cast<py::ssize_t>(r.nexp), nr = static_cast<py::ssize_t>(r.nrenorm);
-        py::dict d;
-        d["exponents"] = to_numpy(std::move(r.exponents), {m_});
-        d["error"] = to_numpy(std::move(r.error), {m_});
-        d["running"] = to_numpy(std::move(r.running), {nr, m_});
-        d["running_time"] = to_numpy(std::move(r.running_time), {nr});
-        d["sum"] = r.sum;
-        d["trace"] = r.trace;
-        d["time"] = r.time;
-        d["y_final"] = to_numpy(std::move(r.y_final), {static_cast<py::ssize_t>(model.dim())});
-        d["impacts"] = r.impacts;
-        d["steps"] = r.stats.steps;
-        d["rhs_evals"] = r.stats.rhs_evals;
-        return d;
+        return py::dict("exponents"_a = to_numpy(std::move(r.exponents), {m_}),
+                        "error"_a = to_numpy(std::move(r.error), {m_}),
+                        "running"_a = to_numpy(std::move(r.running), {nr, m_}),
+                        "running_time"_a = to_numpy(std::move(r.running_time), {nr}), "sum"_a = r.sum,
+                        "trace"_a = r.trace, "time"_a = r.time,
+                        "y_final"_a = to_numpy(std::move(r.y_final), {static_cast<py::ssize_t>(model.dim())}),
+                        "impacts"_a = r.impacts, "steps"_a = r.stats.steps, "rhs_evals"_a = r.stats.rhs_evals);
       },
       py::arg("model"), py::arg("options"));
 
@@ -157,20 +141,10 @@ void register_analysis(py::module_& m) {
           reason.append(p.reason);
           method.append(p.method);
         }
-        py::dict d;
-        d["poincare"] = poincare;
-        d["y_final"] = y_final;
-        d["period"] = period;
-        d["regime"] = regime;
-        d["status"] = status;
-        d["reason"] = reason;
-        d["method"] = method;
-        d["impacts"] = impacts;
-        d["period_distance"] = distance;
-        d["size"] = size;
-        d["lyapunov"] = lyapunov;
-        d["lyapunov_error"] = lyapunov_error;
-        d["threads"] = r.threads;
+        py::dict d("poincare"_a = poincare, "y_final"_a = y_final, "period"_a = period, "regime"_a = regime,
+                   "status"_a = status, "reason"_a = reason, "method"_a = method, "impacts"_a = impacts,
+                   "period_distance"_a = distance, "size"_a = size, "lyapunov"_a = lyapunov,
+                   "lyapunov_error"_a = lyapunov_error, "threads"_a = r.threads);
         if (o.floquet) {
           py::list fl;
           for (const SweepPoint& p : r.points) fl.append(floquet_dict(p.floquet, n));

@@ -46,21 +46,12 @@ GearSpec to_spec(const py::dict& d) {
 }
 
 py::dict geometry_dict(const GearGeometry& g) {
-  py::dict d;
-  d["pitch_radius"] = g.pitch_radius();
-  d["base_radius"] = g.base_radius();
-  d["tip_radius"] = g.tip_radius();
-  d["root_radius"] = g.root_radius();
-  d["form_radius"] = g.form_radius();
-  d["cutter_tip_radius"] = g.cutter_tip_radius();
-  d["half_angle_base"] = g.half_angle_base();
-  d["root_half_angle"] = g.root_half_angle();
-  d["fillet_a1"] = g.fillet_a1();
-  d["fillet_b1"] = g.fillet_b1();
-  d["tau_form"] = g.tau_form();
-  d["form_roll"] = g.form_roll();
-  d["tip_roll"] = g.tip_roll();
-  return d;
+  return py::dict("pitch_radius"_a = g.pitch_radius(), "base_radius"_a = g.base_radius(),
+                  "tip_radius"_a = g.tip_radius(), "root_radius"_a = g.root_radius(),
+                  "form_radius"_a = g.form_radius(), "cutter_tip_radius"_a = g.cutter_tip_radius(),
+                  "half_angle_base"_a = g.half_angle_base(), "root_half_angle"_a = g.root_half_angle(),
+                  "fillet_a1"_a = g.fillet_a1(), "fillet_b1"_a = g.fillet_b1(), "tau_form"_a = g.tau_form(),
+                  "form_roll"_a = g.form_roll(), "tip_roll"_a = g.tip_roll());
 }
 
 py::array_t<double> vec(std::vector<double>&& v) {
@@ -79,18 +70,13 @@ void register_mesh(py::module_& m) {
       "gear_pair_geometry",
       [](const py::dict& pinion, const py::dict& gear, double centre_distance) {
         const GearPair pair(to_spec(pinion), to_spec(gear), centre_distance);
-        py::dict d;
-        d["centre_distance"] = pair.centre_distance();
-        d["working_pressure_angle"] = pair.working_pressure_angle();
-        d["line_of_action_length"] = pair.line_of_action_length();
-        d["path_start"] = pair.path_start();
-        d["path_end"] = pair.path_end();
-        d["path_length"] = pair.path_length();
-        d["base_pitch"] = pair.base_pitch();
-        d["contact_ratio"] = pair.contact_ratio();
-        d["pinion"] = geometry_dict(pair.pinion());
-        d["gear"] = geometry_dict(pair.gear());
-        return d;
+        return py::dict("centre_distance"_a = pair.centre_distance(),
+                        "working_pressure_angle"_a = pair.working_pressure_angle(),
+                        "line_of_action_length"_a = pair.line_of_action_length(),
+                        "path_start"_a = pair.path_start(), "path_end"_a = pair.path_end(),
+                        "path_length"_a = pair.path_length(), "base_pitch"_a = pair.base_pitch(),
+                        "contact_ratio"_a = pair.contact_ratio(), "pinion"_a = geometry_dict(pair.pinion()),
+                        "gear"_a = geometry_dict(pair.gear()));
       },
       py::arg("pinion"), py::arg("gear"), py::arg("centre_distance") = 0.0,
       "Pair geometry (m, rad); centre_distance <= 0 selects the zero-backlash one.");
@@ -113,14 +99,9 @@ void register_mesh(py::module_& m) {
           ix[i] = v.x;
           iy[i] = v.y;
         }
-        py::dict d;
-        d["gamma"] = vec(std::move(gamma));
-        d["fillet_x"] = vec(std::move(fx));
-        d["fillet_y"] = vec(std::move(fy));
-        d["tau"] = vec(std::move(tau));
-        d["involute_x"] = vec(std::move(ix));
-        d["involute_y"] = vec(std::move(iy));
-        return d;
+        return py::dict("gamma"_a = vec(std::move(gamma)), "fillet_x"_a = vec(std::move(fx)),
+                        "fillet_y"_a = vec(std::move(fy)), "tau"_a = vec(std::move(tau)),
+                        "involute_x"_a = vec(std::move(ix)), "involute_y"_a = vec(std::move(iy)));
       },
       py::arg("gear"), py::arg("points") = 100,
       "Half tooth profile in the tooth frame (x across, y along the centreline, m): the fillet from "
@@ -144,12 +125,8 @@ void register_mesh(py::module_& m) {
             kf[i] = c.foundation;
           }
         }
-        py::dict d;
-        d["bending"] = vec(std::move(kb));
-        d["shear"] = vec(std::move(ks));
-        d["axial"] = vec(std::move(ka));
-        d["foundation"] = vec(std::move(kf));
-        return d;
+        return py::dict("bending"_a = vec(std::move(kb)), "shear"_a = vec(std::move(ks)),
+                        "axial"_a = vec(std::move(ka)), "foundation"_a = vec(std::move(kf)));
       },
       py::arg("gear"), py::arg("beta"), py::arg("width"),
       "Compliances (m/N) of one tooth loaded at the involute points of parameters beta (rad) over the "
@@ -166,12 +143,8 @@ void register_mesh(py::module_& m) {
           ga[i] = pair.approach_gap(pos[i], &ra[i]);
           gr[i] = pair.recess_gap(pos[i], &rr[i]);
         }
-        py::dict d;
-        d["approach_gap"] = vec(std::move(ga));
-        d["pinion_roll"] = vec(std::move(ra));
-        d["recess_gap"] = vec(std::move(gr));
-        d["gear_roll"] = vec(std::move(rr));
-        return d;
+        return py::dict("approach_gap"_a = vec(std::move(ga)), "pinion_roll"_a = vec(std::move(ra)),
+                        "recess_gap"_a = vec(std::move(gr)), "gear_roll"_a = vec(std::move(rr)));
       },
       py::arg("pinion"), py::arg("gear"), py::arg("q"), py::arg("centre_distance") = 0.0,
       "Gaps (m) of the pairs whose conjugate point would be at distance q (m) from T1: the gear tip "
@@ -198,27 +171,23 @@ void register_mesh(py::module_& m) {
         }
         const auto n = static_cast<py::ssize_t>(r.phase.size());
         const auto s = static_cast<py::ssize_t>(r.slots);
-        py::dict d;
-        d["phase"] = vec(std::move(r.phase));
-        d["stiffness"] = vec(std::move(r.stiffness));
-        d["tangent"] = vec(std::move(r.tangent));
-        d["deflection"] = vec(std::move(r.deflection));
-        d["n_contact"] = to_numpy(std::move(r.n_contact), {n});
-        d["hertz"] = vec(std::move(r.hertz));
-        d["bending_pinion"] = vec(std::move(r.bending_pinion));
-        d["shear_pinion"] = vec(std::move(r.shear_pinion));
-        d["axial_pinion"] = vec(std::move(r.axial_pinion));
-        d["foundation_pinion"] = vec(std::move(r.foundation_pinion));
-        d["bending_gear"] = vec(std::move(r.bending_gear));
-        d["shear_gear"] = vec(std::move(r.shear_gear));
-        d["axial_gear"] = vec(std::move(r.axial_gear));
-        d["foundation_gear"] = vec(std::move(r.foundation_gear));
-        d["gap"] = vec(std::move(r.gap));
-        d["load_share"] = to_numpy(std::move(r.load_share), {n, s});
-        d["pair_stiffness"] = to_numpy(std::move(r.pair_stiffness), {n, s});
-        d["position"] = to_numpy(std::move(r.position), {n, s});
-        d["contact_ratio"] = pair.contact_ratio();
-        return d;
+        return py::dict("phase"_a = vec(std::move(r.phase)), "stiffness"_a = vec(std::move(r.stiffness)),
+                        "tangent"_a = vec(std::move(r.tangent)), "deflection"_a = vec(std::move(r.deflection)),
+                        "n_contact"_a = to_numpy(std::move(r.n_contact), {n}),
+                        "hertz"_a = vec(std::move(r.hertz)),
+                        "bending_pinion"_a = vec(std::move(r.bending_pinion)),
+                        "shear_pinion"_a = vec(std::move(r.shear_pinion)),
+                        "axial_pinion"_a = vec(std::move(r.axial_pinion)),
+                        "foundation_pinion"_a = vec(std::move(r.foundation_pinion)),
+                        "bending_gear"_a = vec(std::move(r.bending_gear)),
+                        "shear_gear"_a = vec(std::move(r.shear_gear)),
+                        "axial_gear"_a = vec(std::move(r.axial_gear)),
+                        "foundation_gear"_a = vec(std::move(r.foundation_gear)),
+                        "gap"_a = vec(std::move(r.gap)),
+                        "load_share"_a = to_numpy(std::move(r.load_share), {n, s}),
+                        "pair_stiffness"_a = to_numpy(std::move(r.pair_stiffness), {n, s}),
+                        "position"_a = to_numpy(std::move(r.position), {n, s}),
+                        "contact_ratio"_a = pair.contact_ratio());
       },
       py::arg("pinion"), py::arg("gear"), py::arg("phase"), py::arg("load") = 0.0,
       py::arg("extended_contact") = true, py::arg("lambda_pinion") = 1.0, py::arg("lambda_gear") = 1.0,
@@ -235,19 +204,10 @@ void register_mesh(py::module_& m) {
         o.application_factor = application_factor;
         o.rim_factor = rim_factor;
         const gearcore::IsoStiffness s = gearcore::iso6336_stiffness(pair, o);
-        py::dict d;
-        d["q_prime"] = s.q_prime;
-        d["c_th"] = s.c_th;
-        d["c_m"] = s.c_m;
-        d["c_r"] = s.c_r;
-        d["c_b"] = s.c_b;
-        d["material"] = s.material;
-        d["load_factor"] = s.load_factor;
-        d["c_prime"] = s.c_prime;
-        d["c_gamma_alpha"] = s.c_gamma_alpha;
-        d["single_pair"] = s.single_pair;
-        d["mesh"] = s.mesh;
-        return d;
+        return py::dict("q_prime"_a = s.q_prime, "c_th"_a = s.c_th, "c_m"_a = s.c_m, "c_r"_a = s.c_r,
+                        "c_b"_a = s.c_b, "material"_a = s.material, "load_factor"_a = s.load_factor,
+                        "c_prime"_a = s.c_prime, "c_gamma_alpha"_a = s.c_gamma_alpha,
+                        "single_pair"_a = s.single_pair, "mesh"_a = s.mesh);
       },
       py::arg("pinion"), py::arg("gear"), py::arg("load") = 0.0, py::arg("application_factor") = 1.0,
       py::arg("rim_factor") = 1.0, py::arg("centre_distance") = 0.0,

@@ -11,21 +11,11 @@ using gearcore::ModelParams;
 using gearcore::Stiffness;
 
 void register_model(py::module_& m) {
-  py::class_<ModelParams>(m, "ModelParams")
-      .def(py::init<>())
-      .def_readwrite("c11", &ModelParams::c11)
-      .def_readwrite("c22", &ModelParams::c22)
-      .def_readwrite("c33", &ModelParams::c33)
-      .def_readwrite("k11", &ModelParams::k11)
-      .def_readwrite("k22", &ModelParams::k22)
-      .def_readwrite("mass_ratio1", &ModelParams::mass_ratio1)
-      .def_readwrite("mass_ratio2", &ModelParams::mass_ratio2)
-      .def_readwrite("Pm", &ModelParams::Pm)
-      .def_readwrite("Pa", &ModelParams::Pa)
-      .def_readwrite("Ea", &ModelParams::Ea)
-      .def_readwrite("Omega", &ModelParams::Omega)
-      .def_readwrite("dof", &ModelParams::dof)
-      .def_readwrite("backlash", &ModelParams::backlash);
+  using P = ModelParams;
+  readwrite(py::class_<P>(m, "ModelParams"), "c11", &P::c11, "c22", &P::c22, "c33", &P::c33, "k11", &P::k11,
+            "k22", &P::k22, "mass_ratio1", &P::mass_ratio1, "mass_ratio2", &P::mass_ratio2, "Pm", &P::Pm,
+            "Pa", &P::Pa, "Ea", &P::Ea, "Omega", &P::Omega, "dof", &P::dof, "backlash", &P::backlash)
+      .def(py::init<>());
 
   py::class_<Model>(m, "Model")
       .def(py::init<const ModelParams&, Stiffness>(), py::arg("params"), py::arg("stiffness"))

@@ -35,54 +35,35 @@ py::class_<T> analysis_options(py::module_& m, const char* name) {
 }  // namespace
 
 void register_options(py::module_& m) {
-  py::class_<IntegratorOptions>(m, "IntegratorOptions")
+  using IO = IntegratorOptions;
+  readwrite(py::class_<IO>(m, "IntegratorOptions"), "rtol", &IO::rtol, "atol", &IO::atol, "max_steps", &IO::max_steps,
+            "max_step", &IO::max_step, "bound", &IO::bound, "propagator_intervals", &IO::propagator_intervals,
+            "propagator_degree", &IO::propagator_degree, "propagator_fallback", &IO::propagator_fallback)
       .def(py::init<>())
       .def_property(
-          "method", [](const IntegratorOptions& o) { return std::string(method_name(o.method)); },
-          [](IntegratorOptions& o, const std::string& name) { o.method = method_from_name(name); })
-      .def_readwrite("rtol", &IntegratorOptions::rtol)
-      .def_readwrite("atol", &IntegratorOptions::atol)
-      .def_readwrite("max_steps", &IntegratorOptions::max_steps)
-      .def_readwrite("max_step", &IntegratorOptions::max_step)
-      .def_readwrite("bound", &IntegratorOptions::bound)
-      .def_readwrite("propagator_intervals", &IntegratorOptions::propagator_intervals)
-      .def_readwrite("propagator_degree", &IntegratorOptions::propagator_degree)
-      .def_readwrite("propagator_fallback", &IntegratorOptions::propagator_fallback)
-      .def("validate", [](const IntegratorOptions& o) { validate(o); });
+          "method", [](const IO& o) { return std::string(method_name(o.method)); },
+          [](IO& o, const std::string& name) { o.method = method_from_name(name); })
+      .def("validate", [](const IO& o) { validate(o); });
 
-  analysis_options<SimulationOptions>(m, "SimulationOptions")
-      .def_readwrite("transient", &SimulationOptions::transient)
-      .def_readwrite("periods", &SimulationOptions::periods)
-      .def_readwrite("samples_per_period", &SimulationOptions::samples_per_period);
+  using SO = SimulationOptions;
+  readwrite(analysis_options<SO>(m, "SimulationOptions"), "transient", &SO::transient, "periods", &SO::periods,
+            "samples_per_period", &SO::samples_per_period);
 
-  analysis_options<LyapunovOptions>(m, "LyapunovOptions")
-      .def_readwrite("transient", &LyapunovOptions::transient)
-      .def_readwrite("periods", &LyapunovOptions::periods)
-      .def_readwrite("renormalize", &LyapunovOptions::renormalize)
-      .def_readwrite("nexp", &LyapunovOptions::nexp)
-      .def_readwrite("blocks", &LyapunovOptions::blocks);
+  using LO = LyapunovOptions;
+  readwrite(analysis_options<LO>(m, "LyapunovOptions"), "transient", &LO::transient, "periods", &LO::periods,
+            "renormalize", &LO::renormalize, "nexp", &LO::nexp, "blocks", &LO::blocks);
 
-  analysis_options<FloquetOptions>(m, "FloquetOptions")
-      .def_readwrite("n", &FloquetOptions::n)
-      .def_readwrite("transient", &FloquetOptions::transient)
-      .def_readwrite("tol", &FloquetOptions::tol)
-      .def_readwrite("max_iter", &FloquetOptions::max_iter)
-      .def_readwrite("imag_tol", &FloquetOptions::imag_tol);
+  using FO = FloquetOptions;
+  readwrite(analysis_options<FO>(m, "FloquetOptions"), "n", &FO::n, "transient", &FO::transient, "tol", &FO::tol,
+            "max_iter", &FO::max_iter, "imag_tol", &FO::imag_tol);
 
-  analysis_options<SweepOptions>(m, "SweepOptions")
-      .def_readwrite("transient", &SweepOptions::transient)
-      .def_readwrite("samples", &SweepOptions::samples)
-      .def_readwrite("max_period", &SweepOptions::max_period)
-      .def_readwrite("period_tol", &SweepOptions::period_tol)
-      .def_readwrite("range_samples", &SweepOptions::range_samples)
-      .def_readwrite("continuation", &SweepOptions::continuation)
-      .def_readwrite("order", &SweepOptions::order)
-      .def_readwrite("threads", &SweepOptions::threads)
-      .def_readwrite("lyapunov", &SweepOptions::lyapunov)
-      .def_readwrite("lyapunov_periods", &SweepOptions::lyapunov_periods)
-      .def_readwrite("lyapunov_renormalize", &SweepOptions::lyapunov_renormalize)
-      .def_readwrite("floquet", &SweepOptions::floquet)
-      .def_readwrite("floquet_options", &SweepOptions::floquet_options);
+  using WO = SweepOptions;
+  readwrite(analysis_options<WO>(m, "SweepOptions"), "transient", &WO::transient, "samples", &WO::samples,
+            "max_period", &WO::max_period, "period_tol", &WO::period_tol, "range_samples", &WO::range_samples,
+            "continuation", &WO::continuation, "order", &WO::order, "threads", &WO::threads,
+            "lyapunov", &WO::lyapunov, "lyapunov_periods", &WO::lyapunov_periods,
+            "lyapunov_renormalize", &WO::lyapunov_renormalize, "floquet", &WO::floquet,
+            "floquet_options", &WO::floquet_options);
 }
 
 }  // namespace gearcore_bindings

@@ -6,6 +6,8 @@
 #include <pybind11/stl.h>
 
 namespace py = pybind11;
+// "name"_a = value: the bindings return their results as py::dict("name"_a = value, ...).
+using namespace pybind11::literals;
 
 namespace gearcore_bindings {
 
@@ -34,6 +36,18 @@ py::array_t<T> to_numpy(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
   auto* heap = new std::vector<T>(std::move(v));
   py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
   return py::array_t<T>(shape, heap->data(), owner);
+}
+
+// Plain struct fields as read-write attributes, given in pairs: readwrite(cls, "a", &T::a, "b", &T::b).
+// A py::class_ is a handle, so it is taken and returned by value (the same Python class).
+template <class C>
+C readwrite(C c) {
+  return c;
+}
+template <class C, class M, class... Rest>
+C readwrite(C c, const char* name, M member, Rest... rest) {
+  c.def_readwrite(name, member);
+  return readwrite(c, rest...);
 }
 
 // A 1-D float64 array argument as a vector; `name` is the parameter name in error messages.

@@ -15,23 +15,15 @@ void register_simulate(py::module_& m) {
       [](const Model& model, const SimulationOptions& o) {
         SimulationResult r = without_gil([&](Interrupt* interrupt) { return simulate(model, o, interrupt); });
         const py::ssize_t n = r.dim, ns = r.nsamples, np = r.npoincare;
-        py::dict d;
-        d["t"] = to_numpy(std::move(r.t), {ns});
-        d["y"] = to_numpy(std::move(r.y), {ns, n});
-        d["force"] = to_numpy(std::move(r.force), {ns});
-        d["contact"] = to_numpy(std::move(r.contact), {ns});
-        d["poincare"] = to_numpy(std::move(r.poincare), {np, n});
-        d["y_final"] = to_numpy(std::move(r.y_final), {n});
-        d["status"] = static_cast<int>(r.status);
-        d["message"] = r.message;
-        d["impacts"] = r.impacts;
-        d["stops"] = r.stops;
-        d["steps"] = r.stats.steps;
-        d["rhs_evals"] = r.stats.rhs_evals;
-        d["jac_evals"] = r.stats.jac_evals;
-        d["restarts"] = r.stats.restarts;
-        d["backend"] = r.backend;
-        return d;
+        return py::dict("t"_a = to_numpy(std::move(r.t), {ns}), "y"_a = to_numpy(std::move(r.y), {ns, n}),
+                        "force"_a = to_numpy(std::move(r.force), {ns}),
+                        "contact"_a = to_numpy(std::move(r.contact), {ns}),
+                        "poincare"_a = to_numpy(std::move(r.poincare), {np, n}),
+                        "y_final"_a = to_numpy(std::move(r.y_final), {n}),
+                        "status"_a = static_cast<int>(r.status), "message"_a = r.message,
+                        "impacts"_a = r.impacts, "stops"_a = r.stops, "steps"_a = r.stats.steps,
+                        "rhs_evals"_a = r.stats.rhs_evals, "jac_evals"_a = r.stats.jac_evals,
+                        "restarts"_a = r.stats.restarts, "backend"_a = r.backend);
       },
       py::arg("model"), py::arg("options"));
   m.def("default_initial_state", [](const Model& model) { return default_initial_state(model); });

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import gearcore
-from gearcore.dynamic_factor import _impact_velocity, plot_dynamic_factor, resonance_omegas
+from gearcore.dynamic_factor import _impact_velocity, plot_dynamic_factor
 
 
 def _unexcited(dof):

@@ -176,8 +176,6 @@ Advance CvodeIntegrator::advance(double t_out, double t_stop) {
   return a;
 }
 
-const double* CvodeIntegrator::y() const { return N_VGetArrayPointer(y_); }
-
 IntegratorStats CvodeIntegrator::stats() const {
   IntegratorStats s = done_;
   if (!mem_ || !initialised_) return s;

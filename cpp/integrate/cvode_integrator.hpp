@@ -17,14 +17,12 @@ class CvodeIntegrator final : public Integrator {
  public:
   explicit CvodeIntegrator(const IntegratorOptions& options);
   ~CvodeIntegrator() override;
-  CvodeIntegrator(const CvodeIntegrator&) = delete;
-  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
   void bind(HybridSystem* system) override;
   void restart(double t0, const double* y0) override;
   void set_root_directions(const int* dirs) override;
   Advance advance(double t_out, double t_stop) override;
-  const double* y() const override;
+  const double* y() const override { return N_VGetArrayPointer(y_); }
   IntegratorStats stats() const override;
   std::string name() const override;
 

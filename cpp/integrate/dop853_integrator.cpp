@@ -427,44 +427,35 @@ class Stepper final : public Dop853Integrator::Engine {
     const int n = a_.size();
     const double h = hold_, t = told_;
     const double* __restrict y = yold_;
-    const double* __restrict k0 = k_[0];
-    const double* __restrict k5 = k_[5];
-    const double* __restrict k6 = k_[6];
-    const double* __restrict k7 = k_[7];
-    const double* __restrict k8 = k_[8];
-    const double* __restrict k9 = k_[9];
-    const double* __restrict k10 = k_[10];
-    const double* __restrict k11 = k_[11];
-    const double* __restrict k12 = k_[12];
-    double* __restrict k13 = k_[13];
-    double* __restrict k14 = k_[14];
-    double* __restrict k15 = k_[15];
+    // Indexed through k_, without restrict copies: these stages run once per dense step, not per
+    // step attempt, so the compiler's aliasing checks cost little here.
+    double* const* k = k_;
     double* __restrict yt = yt_;
     for (int i = 0; i < n; ++i)
-      yt[i] = y[i] + h * (a13_0 * k0[i] + a13_6 * k6[i] + a13_7 * k7[i] + a13_8 * k8[i] + a13_9 * k9[i] +
-                          a13_10 * k10[i] + a13_11 * k11[i] + a13_12 * k12[i]);
-    rhs(t + c13 * h, yt, k13);
+      yt[i] = y[i] + h * (a13_0 * k[0][i] + a13_6 * k[6][i] + a13_7 * k[7][i] + a13_8 * k[8][i] +
+                          a13_9 * k[9][i] + a13_10 * k[10][i] + a13_11 * k[11][i] + a13_12 * k[12][i]);
+    rhs(t + c13 * h, yt, k[13]);
     for (int i = 0; i < n; ++i)
-      yt[i] = y[i] + h * (a14_0 * k0[i] + a14_5 * k5[i] + a14_6 * k6[i] + a14_7 * k7[i] + a14_10 * k10[i] +
-                          a14_11 * k11[i] + a14_12 * k12[i] + a14_13 * k13[i]);
-    rhs(t + c14 * h, yt, k14);
+      yt[i] = y[i] + h * (a14_0 * k[0][i] + a14_5 * k[5][i] + a14_6 * k[6][i] + a14_7 * k[7][i] +
+                          a14_10 * k[10][i] + a14_11 * k[11][i] + a14_12 * k[12][i] + a14_13 * k[13][i]);
+    rhs(t + c14 * h, yt, k[14]);
     for (int i = 0; i < n; ++i)
-      yt[i] = y[i] + h * (a15_0 * k0[i] + a15_5 * k5[i] + a15_6 * k6[i] + a15_7 * k7[i] + a15_8 * k8[i] +
-                          a15_12 * k12[i] + a15_13 * k13[i] + a15_14 * k14[i]);
-    rhs(t + c15 * h, yt, k15);
+      yt[i] = y[i] + h * (a15_0 * k[0][i] + a15_5 * k[5][i] + a15_6 * k[6][i] + a15_7 * k[7][i] +
+                          a15_8 * k[8][i] + a15_12 * k[12][i] + a15_13 * k[13][i] + a15_14 * k[14][i]);
+    rhs(t + c15 * h, yt, k[15]);
     // The coefficients for w3 alone, searched by the event location; every other interpolation
     // goes through interpolate()'s weights.
     const int w = w_;
-    const double ydiff = y_[w] - y[w], bspl = h * k0[w] - ydiff;
+    const double ydiff = y_[w] - y[w], bspl = h * k[0][w] - ydiff;
     rcw_[0] = y[w];
     rcw_[1] = ydiff;
     rcw_[2] = bspl;
-    rcw_[3] = ydiff - h * k12[w] - bspl;
+    rcw_[3] = ydiff - h * k[12][w] - bspl;
     for (int r = 0; r < 4; ++r) {
       const double* d = kD[r];
-      rcw_[4 + r] = h * (d[0] * k0[w] + d[1] * k5[w] + d[2] * k6[w] + d[3] * k7[w] + d[4] * k8[w] + d[5] * k9[w] +
-                         d[6] * k10[w] + d[7] * k11[w] + d[8] * k12[w] + d[9] * k13[w] + d[10] * k14[w] +
-                         d[11] * k15[w]);
+      rcw_[4 + r] = h * (d[0] * k[0][w] + d[1] * k[5][w] + d[2] * k[6][w] + d[3] * k[7][w] + d[4] * k[8][w] +
+                         d[5] * k[9][w] + d[6] * k[10][w] + d[7] * k[11][w] + d[8] * k[12][w] + d[9] * k[13][w] +
+                         d[10] * k[14][w] + d[11] * k[15][w]);
     }
     dense_ready_ = true;
     ++dense;
@@ -586,10 +577,6 @@ void Dop853Integrator::bind(HybridSystem* system) {
 void Dop853Integrator::restart(double t0, const double* y0) {
   if (!engine_) throw SolverError(kIllInput, "dop853: restart() before bind()");
   engine_->restart(t0, y0);
-}
-
-void Dop853Integrator::set_root_directions(const int* dirs) {
-  for (int i = 0; i < HybridSystem::kMaxRoots; ++i) dirs_[i] = dirs ? dirs[i] : 0;
 }
 
 Advance Dop853Integrator::advance(double t_out, double t_stop) {

@@ -21,13 +21,13 @@ class Dop853Integrator final : public Integrator {
   // max_step (largest step in tau, 0: none) are used; `method` is ignored. Throws InvalidArgument.
   explicit Dop853Integrator(const IntegratorOptions& options);
   ~Dop853Integrator() override;
-  Dop853Integrator(const Dop853Integrator&) = delete;
-  Dop853Integrator& operator=(const Dop853Integrator&) = delete;
 
   // Storage is (re)allocated only when the system size changes; counters restart from zero.
   void bind(HybridSystem* system) override;
   void restart(double t0, const double* y0) override;
-  void set_root_directions(const int* dirs) override;
+  void set_root_directions(const int* dirs) override {
+    for (int i = 0; i < HybridSystem::kMaxRoots; ++i) dirs_[i] = dirs ? dirs[i] : 0;
+  }
   Advance advance(double t_out, double t_stop) override;
   const double* y() const override;
   // steps: accepted steps; rhs_evals: every evaluation (stages, dense output, initial step

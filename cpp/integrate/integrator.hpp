@@ -57,6 +57,9 @@ struct Advance {
 class Integrator {
  public:
   virtual ~Integrator() = default;
+  // A backend owns solver memory (CVODE's, DOP853's stage buffers): copies would share or leak it.
+  Integrator(const Integrator&) = delete;
+  Integrator& operator=(const Integrator&) = delete;
   // Attach the system; the backend may (re)allocate if its size changed. Call restart() next.
   virtual void bind(HybridSystem* system) = 0;
   // Start a new smooth piece at t0 with state y0 (length system->size()).
@@ -70,6 +73,9 @@ class Integrator {
   virtual const double* y() const = 0;
   virtual IntegratorStats stats() const = 0;
   virtual std::string name() const = 0;
+
+ protected:
+  Integrator() = default;
 };
 
 }  // namespace gearcore

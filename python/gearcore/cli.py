@@ -340,9 +340,19 @@ def _swept_parameter(p, start_help, stop_help):
     p.add_argument("--rpm", type=float, default=1500.0, help="pinion speed when another parameter is followed")
 
 
+def _method_out_and_run(p, out, func):
+    """The arguments every computing command ends with (the integrator, the output folder) and its
+    handler."""
+    from .options import DEFAULT_METHOD, METHODS
+
+    p.add_argument("--method", default=DEFAULT_METHOD, choices=METHODS, help=_METHOD_HELP)
+    p.add_argument("--out", default=out, help="output folder")
+    p.set_defaults(func=func)
+
+
 def build_parser():
     from . import __version__
-    from .options import DEFAULT_METHOD, METHODS
+    from .options import METHODS
 
     parser = argparse.ArgumentParser(
         prog="gearcore", description="Nonlinear dynamics of geared drives. CONFIG is a drive file "
@@ -373,9 +383,7 @@ def build_parser():
     p.add_argument("--transient", type=int, default=1000, help="mesh periods discarded")
     p.add_argument("--periods", type=int, default=200, help="mesh periods recorded")
     p.add_argument("--samples-per-period", type=int, default=64, dest="samples_per_period")
-    p.add_argument("--method", default=DEFAULT_METHOD, choices=METHODS, help=_METHOD_HELP)
-    p.add_argument("--out", default="out/simulate", help="output folder")
-    p.set_defaults(func=_simulate)
+    _method_out_and_run(p, "out/simulate", _simulate)
 
     p = sub.add_parser("bifurcation", help="sweep one parameter: diagram, Lyapunov exponent, Floquet "
                        "multiplier, regime table and arrays")
@@ -387,10 +395,8 @@ def build_parser():
     p.add_argument("--start", default="fresh", choices=("fresh", "up", "down"),
                    help="fresh (parallel), up or down (continuation)")
     p.add_argument("--threads", type=int, default=None)
-    p.add_argument("--method", default=DEFAULT_METHOD, choices=METHODS, help=_METHOD_HELP)
     p.add_argument("--no-progress", action="store_true", dest="no_progress")
-    p.add_argument("--out", default="out/bifurcation", help="output folder")
-    p.set_defaults(func=_bifurcation)
+    _method_out_and_run(p, "out/bifurcation", _bifurcation)
 
     p = sub.add_parser("continue", help="continue a periodic orbit in one parameter: branch figure with its "
                        "stable and unstable parts and special points, arrays, table of special points")
@@ -401,9 +407,7 @@ def build_parser():
     p.add_argument("--sweep-points", type=int, default=0, dest="sweep_points",
                    help="overlay up and down sweeps with this many points (0: none)")
     p.add_argument("--transient", type=int, default=1000, help="mesh periods discarded per sweep point")
-    p.add_argument("--method", default=DEFAULT_METHOD, choices=METHODS, help=_METHOD_HELP)
-    p.add_argument("--out", default="out/continue", help="output folder")
-    p.set_defaults(func=_continue)
+    _method_out_and_run(p, "out/continue", _continue)
 
     p = sub.add_parser("paper", help="reproduce the paper's sections 3-4 as a report (Markdown + HTML)")
     p.add_argument("--out", default="out/paper", help="output folder")
@@ -425,9 +429,7 @@ def build_parser():
     p.add_argument("--periods", type=int, default=50, help="mesh periods recorded per speed")
     p.add_argument("--samples-per-period", type=int, default=64, dest="samples_per_period")
     p.add_argument("--grade", type=int, default=7, help="ISO 1328 accuracy grade assumed for ISO's Kv")
-    p.add_argument("--method", default=DEFAULT_METHOD, choices=METHODS, help=_METHOD_HELP)
-    p.add_argument("--out", default="out/kv", help="output folder")
-    p.set_defaults(func=_kv)
+    _method_out_and_run(p, "out/kv", _kv)
 
     p = sub.add_parser("keys", help="print every key a drive file may hold (Markdown table)")
     p.set_defaults(func=_keys)

@@ -23,6 +23,7 @@ import math
 
 import numpy as np
 
+from ._attributes import stored
 from ._validate import integer as _integer
 from ._validate import real as _real
 
@@ -295,40 +296,18 @@ class GearPair:
             nominal_load = 250.0e3 * min(pinion.face_width, gear.face_width)
         self.nominal_load = _real("nominal_load", nominal_load, minimum=0.0)
 
-    @property
-    def centre_distance(self):
-        """Operating centre distance a_w (m)."""
-        return self._a
-
-    @property
-    def working_pressure_angle(self):
-        """Working pressure angle alpha_w (rad)."""
-        return self._alpha_w
-
-    @property
-    def line_of_action_length(self):
-        """``|T1 T2|`` between the base-circle tangent points (m)."""
-        return self._loa
-
-    @property
-    def path_start(self):
-        """Distance ``|T1 A|`` of the start of contact from T1 (m)."""
-        return self._start
-
-    @property
-    def path_end(self):
-        """Distance ``|T1 E|`` of the end of contact from T1 (m)."""
-        return self._end
+    centre_distance = stored("_a", "Operating centre distance a_w (m).")
+    working_pressure_angle = stored("_alpha_w", "Working pressure angle alpha_w (rad).")
+    line_of_action_length = stored("_loa", "``|T1 T2|`` between the base-circle tangent points (m).")
+    path_start = stored("_start", "Distance ``|T1 A|`` of the start of contact from T1 (m).")
+    path_end = stored("_end", "Distance ``|T1 E|`` of the end of contact from T1 (m).")
 
     @property
     def path_of_contact(self):
         """Length g_alpha = ``|A E|`` of the path of contact (m)."""
         return self._end - self._start
 
-    @property
-    def base_pitch(self):
-        """Base pitch p_b = 2 pi rb / Z (m)."""
-        return self._pb
+    base_pitch = stored("_pb", "Base pitch p_b = 2 pi rb / Z (m).")
 
     @property
     def contact_ratio(self):

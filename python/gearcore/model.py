@@ -18,6 +18,7 @@ w < -1), or f(w) = w with ``backlash=False``. See docs/model.md for the derivati
 import numpy as np
 
 from . import _core
+from ._attributes import stored
 from ._validate import integer, real
 from .stiffness import Stiffness
 
@@ -110,17 +111,9 @@ class Model:
             return p[name]
         raise AttributeError(f"'Model' object has no attribute {name!r}")
 
-    @property
-    def stiffness(self):
-        return self._stiffness
-
-    @property
-    def dof(self):
-        return self._dof
-
-    @property
-    def backlash(self):
-        return self._backlash
+    stiffness = stored("_stiffness", "The :class:`gearcore.Stiffness` kbar(phase) of the mesh.")
+    dof = stored("_dof", "Degrees of freedom: 3 (lateral-torsional) or 1 (torsional).")
+    backlash = stored("_backlash", "Whether the backlash dead zone f(w3) is modelled (False: f(w) = w).")
 
     @property
     def dim(self):
