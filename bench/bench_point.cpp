@@ -14,6 +14,7 @@
 #include "fixtures.hpp"
 #include "gearcore/integrate/simulation.hpp"
 #include "plain_dop853.hpp"
+#include "workload.hpp"
 
 using namespace gearcore;
 
@@ -25,20 +26,15 @@ using bench_point::kContactRatio;
 using bench_point::kHigh;
 using bench_point::kLow;
 namespace plain = bench_point::plain;
-constexpr long kTransient = 300, kPeriods = 100;
+using bench_point::kPeriods;
+using bench_point::kTransient;
+using bench_point::max_abs_diff;
+using bench_point::workload;
 constexpr double kTwoPi = Model::kTwoPi;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-
-double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() != b.size()) return INFINITY;
-  double d = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
-  return std::isfinite(d) ? d : INFINITY;
-}
-
 
 struct Timing {
   double best = INFINITY;
@@ -48,13 +44,7 @@ struct Timing {
 
 // One run through Flow (the sweeps' path: the flow is kept between runs, as one per thread).
 void run_flow(const Model& model, Method method, double rtol, double atol, Flow& flow, Timing& out) {
-  SimulationOptions o;
-  o.transient = kTransient;
-  o.periods = kPeriods;
-  o.samples_per_period = 1;
-  o.integrator.method = method;
-  o.integrator.rtol = rtol;
-  o.integrator.atol = atol;
+  const SimulationOptions o = workload(method, rtol, atol);
   const auto t0 = std::chrono::steady_clock::now();
   SimulationResult r = simulate(model, o, flow);
   out.best = std::min(out.best, seconds_since(t0));

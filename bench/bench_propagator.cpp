@@ -14,12 +14,16 @@
 #include "gearcore/integrate/simulation.hpp"
 #include "fixtures.hpp"
 #include "plain_dop853.hpp"
+#include "workload.hpp"
 
 using namespace gearcore;
 
 namespace {
 
-constexpr long kTransient = 300, kPeriods = 100;
+using bench_point::kPeriods;
+using bench_point::kTransient;
+using bench_point::max_abs_diff;
+using bench_point::workload;
 
 // CPU time of this thread: the machine is shared, and wall time then measures the neighbours.
 double cpu_now() {
@@ -28,24 +32,6 @@ double cpu_now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 double seconds_since(double t0) { return cpu_now() - t0; }
-
-double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() != b.size() || a.empty()) return INFINITY;
-  double d = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
-  return std::isfinite(d) ? d : INFINITY;
-}
-
-SimulationOptions workload(Method m, double rtol, double atol) {
-  SimulationOptions o;
-  o.transient = kTransient;
-  o.periods = kPeriods;
-  o.samples_per_period = 1;
-  o.integrator.method = m;
-  o.integrator.rtol = rtol;
-  o.integrator.atol = atol;
-  return o;
-}
 
 struct Prop {
   double precompute = INFINITY, step = INFINITY, error = INFINITY;
