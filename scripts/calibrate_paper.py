@@ -3,12 +3,21 @@
 # ranges a traction drive can physically have, for the set whose continuation (up) speed sweep agrees
 # best with the paper's stated classes (section 4.1); then a confirmation of the best sets on the
 # paper's 10-rpm grid (up-sweeps and fresh starts, long transients) with +-5 % robustness.
+# With --joint the K sweep (section 4.2, K = k2/k1 = 1-10, k1 kept) is scored too, as the report
+# scores it, and a set's score is min(speed agreement, K agreement): the goal (issue 14) is met only
+# when both are, and a weighted mean would let a strong speed sweep pay for a K sweep that stays at
+# P1-everywhere (0.50); ties of the minimum go to the better mean (a 1e-3 weight). The K-sweep speed
+# is searched within 1080-1160 rpm, the paper's own P2 speed window (section 4.1), because its K
+# sweep has P2 at the nominal K = 2 and it states no speed (--k-rpm fixes one instead). The joint
+# search records to docs/data/calibration_paper_joint.json (values, K speed, both agreements).
 """Usage:
   search:  .venv/bin/python scripts/calibrate_paper.py search [--maxiter N] [--popsize P] [--budget S]
   local:   .venv/bin/python scripts/calibrate_paper.py search --around '{JSON set}' --width 0.2 --step 25
   rescore: .venv/bin/python scripts/calibrate_paper.py confirm --candidates de-local --phase rescore \
                --step 25 --transient 3000 --starts up --top 8
   confirm: .venv/bin/python scripts/calibrate_paper.py confirm [--top N] [--robust] [--budget S]
+  joint:   the same modes with --joint [--k-step 0.1] [--k-rpm RPM] (search --step 50 --transient 1000;
+           confirm --k-step 0.05 for the report's grid)
 
 ``search`` appends every evaluated set (values, agreement overall and per class, grid, transient,
 sweep start) to docs/data/calibration_paper_wide.json (the 9-parameter search before the motor
@@ -35,7 +44,7 @@ try:
     from gearcore.classify import classes_of, regime_table
 except ImportError:
     from gearcore.paper import classes_of, regime_table
-from gearcore.paper import PAPER_SPEED
+from gearcore.paper import PAPER_K, PAPER_SPEED
 
 # name: (low, high, log-scaled?, reason). Factors multiply the solid-disc value of the gear body.
 RANGES = {
@@ -82,10 +91,22 @@ PRESET = {"gear.mass_factor": 0.481, "gear.inertia_factor": 0.605, "pinion.extra
           "pinion.extra_mass": 305.7, "gear.extra_mass": 285.7, "gear.extra_inertia": 61.6,
           "mesh.backlash": 8.31e-5, "mesh.te_amplitude": 3.55e-5, "mesh.stiffness": 0,
           "motor.power": 1.225e6, "motor.law": 0}
+# The shipped preset (python/gearcore/presets/paper.toml, 0.630 up / 0.637 fresh), unrounded power; with
+# --x0-shipped it is one member of the joint search's first population (at the report's 1150 rpm).
+SHIPPED = {"gear.mass_factor": 0.845, "gear.inertia_factor": 0.773, "pinion.extra_inertia": 7.443,
+           "pinion.extra_mass": 415.7, "gear.extra_mass": 803.8, "gear.extra_inertia": 89.69,
+           "mesh.backlash": 1.140e-4, "mesh.te_amplitude": 1.897e-5, "mesh.stiffness": 1,
+           "motor.power": 1.4e6, "motor.law": 1}
 NAMES = list(RANGES)
 # The widened search (motor power and load law added) records here; calibration_paper_de.json holds
 # the earlier 9-parameter search.
 OUT = os.path.join(os.path.dirname(__file__), "..", "docs", "data", "calibration_paper_wide.json")
+# The joint (speed and K sweep) search records here.
+JOINT_OUT = os.path.join(os.path.dirname(__file__), "..", "docs", "data", "calibration_paper_joint.json")
+# The K-sweep speed (rpm), searched with --joint unless --k-rpm fixes it: the paper's P2 speed window
+# (section 4.1), since its K sweep has P2 at the nominal K = 2 and the paper states no speed.
+K_RPM = "k_sweep.rpm"
+K_RPM_RANGE = (1080.0, 1160.0)
 
 
 def base_data():
@@ -172,12 +193,36 @@ def score(system, speeds, transient, samples, start, threads, lyapunov_periods):
                     start=start, method="propagator", lyapunov=True, lyapunov_periods=lyapunov_periods)
     classes = classes_of(r)
     rows, overall = regime_table(speeds, classes, PAPER_SPEED)
+    return overall, per_class_of(rows), int((r.status != "ok").sum()), list(classes)
+
+
+def per_class_of(rows):
+    """Agreement per paper class (fraction of the grid points of that class's intervals)."""
     per = {}
     for lo, hi, want, n, found, frac in rows:
         if n:
             a, t = per.get(want, (0.0, 0))
             per[want] = (a + frac * n, t + n)
-    return overall, {k: a / t for k, (a, t) in per.items()}, int((r.status != "ok").sum()), list(classes)
+    return {k: a / t for k, (a, t) in per.items()}
+
+
+def score_k(system, rpm, ks, transient, samples, start, threads, lyapunov_periods):
+    """(overall, per class, failed, classes) of the K sweep at ``rpm``, scored as the report scores it
+    (classes_of with the Lyapunov exponent, regime_table against PAPER_K)."""
+    r = bifurcation(system, "K", ks, rpm=rpm, transient=transient, samples=samples, threads=threads,
+                    start=start, method="propagator", lyapunov=True, lyapunov_periods=lyapunov_periods)
+    classes = classes_of(r)
+    rows, overall = regime_table(ks, classes, PAPER_K)
+    return overall, per_class_of(rows), int((r.status != "ok").sum()), list(classes)
+
+
+def joint_of(speed, k):
+    """The joint objective: the worse of the two agreements, ties to the better mean."""
+    return min(speed, k) + 1e-3 * 0.5 * (speed + k)
+
+
+def k_grid(step):
+    return np.round(np.arange(1.0, 10.0 + 1e-9, step), 10)
 
 
 def load(path):
@@ -197,24 +242,33 @@ def to_values(x):
 
 def search(args):
     speeds = np.arange(500.0, 3000.0 + 1e-9, args.step)
+    ks = k_grid(args.k_step)
     results = load(args.out)
     t0 = time.perf_counter()
     # DE works on the log of log-scaled ranges; the stiffness option is an integer variable.
     ranges = dict(RANGES)
+    if args.joint and args.k_rpm is None:
+        ranges[K_RPM] = (*K_RPM_RANGE, False, "the paper's P2 speed window (section 4.1)")
+    c = None
     if args.around:
         # A second, local stage: +-width (relative) around a confirmed set, kept in the ranges, the
         # stiffness option fixed at that set's.
         c = {**DEFAULTS, **json.loads(args.around)}
-        for n, (lo, hi, log, why) in RANGES.items():
+        for n, (lo, hi, log, why) in list(ranges.items()):
             if log is None:
                 ranges[n] = (c[n], c[n], None, why)
             else:
                 ranges[n] = (max(lo, c[n] * (1 - args.width)), min(hi, max(c[n] * (1 + args.width), 1e-9)), log, why)
+    names = list(ranges)
     bounds = [(math.log(lo), math.log(hi)) if log else (lo, hi) for lo, hi, log, _ in ranges.values()]
     integrality = [log is None for _, _, log, _ in ranges.values()]
+    phase = ("de" if not args.around else "de-local") + ("-joint" if args.joint else "")
 
     def decode(z):
-        return {n: (math.exp(v) if RANGES[n][2] else float(v)) for n, v in zip(NAMES, z)}
+        values = {n: (math.exp(v) if ranges[n][2] else float(v)) for n, v in zip(names, z)}
+        if args.joint and args.k_rpm is not None:
+            values[K_RPM] = float(args.k_rpm)
+        return values
 
     class OutOfTime(Exception):
         pass
@@ -223,40 +277,62 @@ def search(args):
         if time.perf_counter() - t0 > args.budget:
             raise OutOfTime
         values = decode(z)
-        overall, per, bad, _ = score(system_of(values), speeds, args.transient, args.poincare, "up",
+        system = system_of(values)
+        overall, per, bad, _ = score(system, speeds, args.transient, args.poincare, "up",
                                      args.threads, args.lyapunov_periods)
-        results.append({"values": values, "agreement": overall, "per_class": per, "failed_or_diverged": bad,
-                        "phase": "de" if not args.around else "de-local", "grid_rpm": [500.0, 3000.0, args.step], "transient": args.transient,
-                        "samples": args.poincare, "start": "up", "seed": args.seed})
+        rec = {"values": values, "agreement": overall, "per_class": per, "failed_or_diverged": bad,
+               "phase": phase, "grid_rpm": [500.0, 3000.0, args.step], "transient": args.transient,
+               "samples": args.poincare, "start": "up", "seed": args.seed}
+        value = overall
+        if args.joint:
+            k_overall, k_per, k_bad, _ = score_k(system, values[K_RPM], ks, args.transient, args.poincare,
+                                                 "up", args.threads, args.lyapunov_periods)
+            value = joint_of(overall, k_overall)
+            rec.update({"k_rpm": values[K_RPM], "k_agreement": k_overall, "k_per_class": k_per,
+                        "k_failed_or_diverged": k_bad, "grid_K": [1.0, 10.0, args.k_step], "joint": value})
+        results.append(rec)
         save(args.out, results)
-        best = max(r["agreement"] for r in results if r["phase"].startswith("de"))
-        print(f"{len(results)} agreement {overall:.3f} (best {best:.3f}) {time.perf_counter() - t0:.0f} s",
-              flush=True)
-        return -overall
+        key = "joint" if args.joint else "agreement"
+        best = max(r.get(key, -1.0) for r in results if r["phase"] == phase)
+        extra = f" K {rec['k_agreement']:.3f} at {values[K_RPM]:.0f} rpm" if args.joint else ""
+        print(f"{len(results)} agreement {overall:.3f}{extra} (best {key} {best:.3f}) "
+              f"{time.perf_counter() - t0:.0f} s", flush=True)
+        return -value
 
+    x0 = None
+    if args.x0_shipped:
+        v = {**SHIPPED, K_RPM: 1150.0}
+        x0 = [min(max(math.log(v[n]) if ranges[n][2] else v[n], lo), hi) for n, (lo, hi) in zip(names, bounds)]
     try:
         differential_evolution(f, bounds, integrality=integrality, seed=args.seed, maxiter=args.maxiter,
-                               popsize=args.popsize, polish=False, init="sobol", tol=0.0, updating="immediate")
+                               popsize=args.popsize, polish=False, init="sobol", tol=0.0, updating="immediate",
+                               x0=x0)
     except OutOfTime:
         print("time budget reached")
-    de = sorted((r for r in results if r["phase"] == "de"), key=lambda r: -r["agreement"])
+    key = "joint" if args.joint else "agreement"
+    de = sorted((r for r in results if r["phase"] == phase), key=lambda r: -r[key])
     for r in de[:5]:
         print(json.dumps(r))
 
 
 def confirm(args):
     speeds = np.arange(500.0, 3000.0 + 1e-9, args.step)
+    ks = k_grid(args.k_step)
     results = load(args.out)
     t0 = time.perf_counter()
-    cands = sorted((r for r in results if r["phase"] == args.candidates and
+    key = "joint" if args.joint else "agreement"
+    cands = sorted((r for r in results if r["phase"] == args.candidates and key in r and
                     (args.stiffness is None or STIFFNESS[int(round(r["values"]["mesh.stiffness"]))] == args.stiffness)),
-                   key=lambda r: -r["agreement"])
+                   key=lambda r: -r[key])
+    names = NAMES + ([K_RPM] if args.joint else [])
     seen, picked = set(), []
     for r in cands[:0] if args.top <= 0 else cands:
         values = {**DEFAULTS, **r["values"]}
-        key = tuple(round(values[n], 6) for n in NAMES)
-        if key not in seen:
-            seen.add(key)
+        if args.joint and args.k_rpm is not None:
+            values[K_RPM] = float(args.k_rpm)
+        k = tuple(round(values[n], 6) for n in names)
+        if k not in seen:
+            seen.add(k)
             picked.append(values)
         if len(picked) == args.top:
             break
@@ -272,26 +348,36 @@ def confirm(args):
                "phase": phase, "grid_rpm": [500.0, 3000.0, args.step], "transient": args.transient,
                "samples": args.poincare, "start": start, "classes": classes,
                "modes_hz": list(f), "mode_rpm": list(rpm), "te_over_static_deflection": te_ratio(s)}
+        text = ""
+        value = overall
+        if args.joint:
+            k_overall, k_per, k_bad, k_classes = score_k(s, values[K_RPM], ks, args.transient, args.poincare,
+                                                         start, args.threads, args.lyapunov_periods)
+            value = joint_of(overall, k_overall)
+            rec.update({"k_rpm": values[K_RPM], "k_agreement": k_overall, "k_per_class": k_per,
+                        "k_failed_or_diverged": k_bad, "k_classes": k_classes, "grid_K": [1.0, 10.0, args.k_step],
+                        "joint": value})
+            text = f" K {k_overall:.3f} at {values[K_RPM]:.1f} rpm per class { {k: round(v, 3) for k, v in k_per.items()} }"
         rec.update(extra or {})
         results.append(rec)
         save(args.out, results)
         print(f"{phase} {start} {extra or ''} agreement {overall:.3f} per class "
-              f"{ {k: round(v, 3) for k, v in per.items()} } {time.perf_counter() - t0:.0f} s", flush=True)
-        return overall
+              f"{ {k: round(v, 3) for k, v in per.items()} }{text} {time.perf_counter() - t0:.0f} s", flush=True)
+        return value
 
     if args.include_preset:
-        picked.insert(0, PRESET)
+        picked.insert(0, {**PRESET, K_RPM: args.k_rpm or 1150.0} if args.joint else PRESET)
     scores = []
     for i, values in enumerate(picked):
         print("set", i, json.dumps(values), flush=True)
         got = [run(values, args.phase, start, {"rank": i}) for start in args.starts.split(",")]
         scores.append(min((g for g in got if g is not None), default=-1.0))
     if args.robust and picked:
-        # The set whose worse confirmed agreement (up-sweep or fresh) is best.
+        # The set whose worse confirmed score (up-sweep or fresh) is best.
         base = picked[int(np.argmax(scores))]
         print("robustness of", json.dumps(base), flush=True)
-        for n in NAMES:
-            if RANGES[n][2] is None:
+        for n in names:
+            if n in RANGES and RANGES[n][2] is None:
                 continue
             for sgn in (-1, 1):
                 v = dict(base)
@@ -322,8 +408,17 @@ def main():
     ap.add_argument("--include-preset", action="store_true", help="also the pre-search preset (as set 0)")
     ap.add_argument("--robust", action="store_true", help="+-5 %% of each parameter of the best set")
     ap.add_argument("--robust-start", default="up")
-    ap.add_argument("--out", default=OUT)
+    ap.add_argument("--out", default=None, help="record file (default: the wide, or with --joint the joint one)")
+    ap.add_argument("--x0-shipped", action="store_true", help="search: the shipped preset in the first population")
+    ap.add_argument("--joint", action="store_true", help="score the K sweep too: min(speed, K agreement)")
+    ap.add_argument("--k-step", type=float, default=None, help="K grid step (search 0.1, confirm 0.05)")
+    ap.add_argument("--k-rpm", type=float, default=None,
+                    help="fixed K-sweep speed (rpm); default: searched in the paper's P2 window 1080-1160")
     args = ap.parse_args()
+    if args.out is None:
+        args.out = JOINT_OUT if args.joint else OUT
+    if args.k_step is None:
+        args.k_step = 0.1 if args.mode == "search" else 0.05
     if args.step is None:
         args.step = 50.0 if args.mode == "search" else 10.0
     if args.transient is None:
