@@ -16,6 +16,8 @@
   rescore: .venv/bin/python scripts/calibrate_paper.py confirm --candidates de-local --phase rescore \
                --step 25 --transient 3000 --starts up --top 8
   confirm: .venv/bin/python scripts/calibrate_paper.py confirm [--top N] [--robust] [--budget S]
+  kscan:   .venv/bin/python scripts/calibrate_paper.py kscan --joint --source docs/data/calibration_paper_wide.json \
+               --include-shipped [--rpms 1080:1160:10]   (the K sweep of speed-confirmed sets over K speeds)
   joint:   the same modes with --joint [--k-step 0.1] [--k-rpm RPM] (search --step 50 --transient 1000;
            confirm --k-step 0.05 for the report's grid)
 
@@ -385,9 +387,44 @@ def confirm(args):
                 run(v, "robust", args.robust_start, {"perturbed": n, "by": 0.05 * sgn})
 
 
+def kscan(args):
+    """The K sweep (up and fresh) of confirmed sets at each K-sweep speed of --rpms: sets whose speed
+    sweep (phase --candidates of --source, 10-rpm grid) meets --min-up and --min-fresh."""
+    src = load(args.source or args.out)
+    by = {}
+    for r in src:
+        if r["phase"] == args.candidates and r["grid_rpm"][2] == args.step and "rank" in r:
+            v = {n: x for n, x in r["values"].items() if n != K_RPM}
+            by.setdefault(json.dumps(v, sort_keys=True), {})[r["start"]] = r["agreement"]
+    sets = [(json.loads(k), v) for k, v in by.items()
+            if v.get("up", 0) >= args.min_up and v.get("fresh", 0) >= args.min_fresh][:args.top]
+    if args.include_shipped:
+        sets.insert(0, (dict(SHIPPED), None))
+    lo, hi, step = (float(x) for x in args.rpms.split(":"))
+    ks = k_grid(args.k_step)
+    results = load(args.out)
+    for i, (values, speed) in enumerate(sets):
+        values = {**DEFAULTS, **values}
+        s = system_of(values)
+        print(i, json.dumps(values), "speed", speed, flush=True)
+        for rpm in np.arange(lo, hi + 1e-9, step):
+            text = []
+            for start in args.starts.split(","):
+                o, per, bad, cl = score_k(s, float(rpm), ks, args.transient, args.poincare, start, args.threads,
+                                          args.lyapunov_periods)
+                results.append({"values": {**values, K_RPM: float(rpm)}, "phase": "k-rpm-scan", "index": i,
+                                "speed_confirmed": speed, "start": start, "k_rpm": float(rpm), "k_agreement": o,
+                                "k_per_class": per, "k_failed_or_diverged": bad, "k_classes": cl,
+                                "grid_K": [1.0, 10.0, args.k_step], "transient": args.transient,
+                                "samples": args.poincare})
+                text.append(f"{start} {o:.3f} { {k: round(x, 2) for k, x in per.items()} }")
+            print(" ", rpm, " | ".join(text), flush=True)
+        save(args.out, results)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("mode", choices=("search", "confirm"))
+    ap.add_argument("mode", choices=("search", "confirm", "kscan"))
     ap.add_argument("--step", type=float, default=None, help="speed grid step (rpm; search 50, confirm 10)")
     ap.add_argument("--phase", default="confirm",
                     help="confirm: the phase name recorded (e.g. 'rescore' for a finer search-stage re-scoring)")
@@ -409,6 +446,11 @@ def main():
     ap.add_argument("--robust", action="store_true", help="+-5 %% of each parameter of the best set")
     ap.add_argument("--robust-start", default="up")
     ap.add_argument("--out", default=None, help="record file (default: the wide, or with --joint the joint one)")
+    ap.add_argument("--source", default=None, help="kscan: record file of the confirmed sets (default --out)")
+    ap.add_argument("--rpms", default="1080:1160:10", help="kscan: K-sweep speeds lo:hi:step (rpm)")
+    ap.add_argument("--min-up", type=float, default=0.62, help="kscan: least confirmed speed agreement, up")
+    ap.add_argument("--min-fresh", type=float, default=0.58, help="kscan: least confirmed speed agreement, fresh")
+    ap.add_argument("--include-shipped", action="store_true", help="kscan: also the shipped preset (as set 0)")
     ap.add_argument("--x0-shipped", action="store_true", help="search: the shipped preset in the first population")
     ap.add_argument("--joint", action="store_true", help="score the K sweep too: min(speed, K agreement)")
     ap.add_argument("--k-step", type=float, default=None, help="K grid step (search 0.1, confirm 0.05)")
@@ -427,7 +469,7 @@ def main():
         args.poincare = 32 if args.mode == "search" else 64
     if args.lyapunov_periods is None:
         args.lyapunov_periods = 100 if args.mode == "search" else 500
-    (search if args.mode == "search" else confirm)(args)
+    {"search": search, "confirm": confirm, "kscan": kscan}[args.mode](args)
 
 
 if __name__ == "__main__":
