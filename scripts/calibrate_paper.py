@@ -232,9 +232,10 @@ def load(path):
 
 
 def save(path, results):
+    """Writes the record as a JSON list with one evaluated set per line (compact, still diffable)."""
     tmp = path + ".tmp"
     with open(tmp, "w") as f:
-        json.dump(results, f, indent=1)
+        f.write("[\n" + ",\n".join(json.dumps(r, separators=(",", ":")) for r in results) + "\n]\n")
     os.replace(tmp, path)
 
 
