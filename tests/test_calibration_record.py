@@ -1,0 +1,93 @@
+# The joint calibration's record (docs/data/calibration_paper_joint.json) against a recomputation:
+# the sets docs/paper.md names are rebuilt from their recorded values by scripts/calibrate_paper.py
+# and swept again on the report's full grids, so the table there (and the reason the shipped preset
+# keeps its speed goals) stands on numbers anyone can reproduce, not on the record alone.
+import importlib.util
+import json
+import pathlib
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+RECORD = ROOT / "docs" / "data" / "calibration_paper_joint.json"
+# A few grid points of slack: the record was written on one machine, and a point on a boundary
+# between classes may fall the other way where the floating point differs.
+TOL = 0.012
+
+
+@pytest.fixture(scope="module")
+def cal():
+    spec = importlib.util.spec_from_file_location("calibrate_paper", ROOT / "scripts" / "calibrate_paper.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="module")
+def record():
+    with open(RECORD) as f:
+        return json.load(f)
+
+
+def _entries(record, phase, k_rpm, power):
+    found = {x["start"]: x for x in record
+             if x["phase"] == phase and abs(x["k_rpm"] - k_rpm) < 0.05
+             and abs(x["values"]["motor.power"] - power) < 500.0}
+    assert set(found) == {"up", "fresh"}, (phase, k_rpm, power)
+    return found
+
+
+def _rescore(cal, entry, speed=True):
+    system = cal.system_of(entry["values"])
+    k = cal.score_k(system, entry["k_rpm"], cal.k_grid(entry["grid_K"][2]), entry["transient"],
+                    entry["samples"], entry["start"], 2, 500)[0]
+    if not speed:
+        return None, k
+    lo, hi, step = entry["grid_rpm"]
+    speeds = np.arange(lo, hi + 1e-9, step)
+    return cal.score(system, speeds, entry["transient"], entry["samples"], entry["start"], 2, 500)[0], k
+
+
+def test_set_a_meets_the_up_sweep_goals_only(cal, record):
+    # docs/paper.md, set A: speed 0.637 up / 0.574 fresh, K 0.630 up / 0.505 fresh at 1158 rpm.
+    runs = _entries(record, "confirm-top30", 1158.01, 1383980.0)
+    for start, entry in runs.items():
+        assert entry["grid_rpm"][2] == 10.0 and entry["grid_K"][2] == 0.05 and entry["transient"] == 6000
+        speed, k = _rescore(cal, entry)
+        assert speed == pytest.approx(entry["agreement"], abs=TOL)
+        assert k == pytest.approx(entry["k_agreement"], abs=TOL)
+    up, fresh = runs["up"], runs["fresh"]
+    assert up["agreement"] >= 0.62 and up["k_agreement"] >= 0.62
+    assert fresh["agreement"] < 0.58 and fresh["k_agreement"] < 0.58
+
+
+def test_set_b_meets_the_k_goals_at_the_cost_of_the_speed_sweep(cal, record):
+    # docs/paper.md, set B at 1150 rpm: K 0.636 up / 0.641 fresh, speed 0.550 up / 0.530 fresh.
+    runs = _entries(record, "k-rpm-scan", 1150.0, 1061190.0)
+    for start, entry in runs.items():
+        _, k = _rescore(cal, entry, speed=False)
+        assert k == pytest.approx(entry["k_agreement"], abs=TOL)
+        assert entry["k_agreement"] >= (0.62 if start == "up" else 0.58)
+    confirmed = [x for x in record if x["phase"] == "confirm-top30"
+                 and abs(x["values"]["motor.power"] - 1061190.0) < 500.0]
+    assert {x["start"] for x in confirmed} == {"up", "fresh"}
+    for entry in confirmed:
+        speed, _ = _rescore(cal, entry)
+        assert speed == pytest.approx(entry["agreement"], abs=TOL)
+        assert entry["agreement"] < 0.58
+
+
+def test_no_confirmed_set_meets_all_four_goals(record):
+    # The claim of docs/paper.md and the preset file, read off every full-grid confirmation.
+    by_set = {}
+    for x in record:
+        if x["phase"].startswith("confirm") and x.get("grid_rpm", [0, 0, 0])[2] == 10.0 and "k_agreement" in x:
+            key = (json.dumps(x["values"], sort_keys=True), round(x["k_rpm"], 2))
+            by_set.setdefault(key, {})[x["start"]] = x
+    pairs = [v for v in by_set.values() if set(v) == {"up", "fresh"}]
+    assert len(pairs) >= 30
+    for v in pairs:
+        met = (v["up"]["agreement"] >= 0.62 and v["fresh"]["agreement"] >= 0.58
+               and v["up"]["k_agreement"] >= 0.62 and v["fresh"]["k_agreement"] >= 0.58)
+        assert not met
