@@ -10,6 +10,11 @@
 # is searched within 1080-1160 rpm, the paper's own P2 speed window (section 4.1), because its K
 # sweep has P2 at the nominal K = 2 and it states no speed (--k-rpm fixes one instead). The joint
 # search records to docs/data/calibration_paper_joint.json (values, K speed, both agreements).
+# With --joint --fresh the fresh-start sweeps enter the objective too: a set's score is the least of
+# the four margins to the goals (speed up - 0.62, speed fresh - 0.58, K up - 0.62, K fresh - 0.58),
+# ties of the least going to the better mean of the four (a 1e-3 weight), so a score >= 0 means all
+# four goals are met; each set is recorded once with both starts' agreements, overall and per class
+# (phases "de-fresh" / "de-local-fresh", confirm --fresh "confirm-fresh" by default).
 """Usage:
   search:  .venv/bin/python scripts/calibrate_paper.py search [--maxiter N] [--popsize P] [--budget S]
   local:   .venv/bin/python scripts/calibrate_paper.py search --around '{JSON set}' --width 0.2 --step 25
@@ -20,6 +25,9 @@
                --include-shipped [--rpms 1080:1160:10]   (the K sweep of speed-confirmed sets over K speeds)
   joint:   the same modes with --joint [--k-step 0.1] [--k-rpm RPM] (search --step 50 --transient 1000;
            confirm --k-step 0.05 for the report's grid)
+  fresh:   search/confirm --joint --fresh (both starts of both sweeps in the objective), e.g.
+           search --joint --fresh --around '{JSON set with k_sweep.rpm}' --step 25 --transient 1500;
+           confirm --joint --fresh --candidates de-local-fresh --top 6
 
 ``search`` appends every evaluated set (values, agreement overall and per class, grid, transient,
 sweep start) to docs/data/calibration_paper_wide.json (the 9-parameter search before the motor
@@ -223,6 +231,35 @@ def joint_of(speed, k):
     return min(speed, k) + 1e-3 * 0.5 * (speed + k)
 
 
+# The goals (issue 14): least agreement of an up-sweep and from fresh starts, for both sweeps.
+GOALS = {"speed_up": 0.62, "speed_fresh": 0.58, "k_up": 0.62, "k_fresh": 0.58}
+
+
+def fresh_of(agreements):
+    """The objective of --fresh: the least margin to the four goals, ties to the better mean margin.
+
+    ``agreements`` maps the keys of GOALS to agreements; the result is >= 0 (less the 1e-3 tie
+    weight's share) only when all four goals are met."""
+    m = [agreements[n] - g for n, g in GOALS.items()]
+    return min(m) + 1e-3 * float(np.mean(m))
+
+
+def score_fresh(system, k_rpm, speeds, ks, transient, samples, threads, lyapunov_periods):
+    """All four sweeps of a set (speed and K, up and fresh): (record fields, objective value)."""
+    rec, agr = {}, {}
+    for start in ("up", "fresh"):
+        o, per, bad, cl = score(system, speeds, transient, samples, start, threads, lyapunov_periods)
+        ko, kper, kbad, kcl = score_k(system, k_rpm, ks, transient, samples, start, threads, lyapunov_periods)
+        sfx = "" if start == "up" else "_fresh"
+        rec.update({"agreement" + sfx: o, "per_class" + sfx: per, "failed_or_diverged" + sfx: bad,
+                    "classes" + sfx: cl, "k_agreement" + sfx: ko, "k_per_class" + sfx: kper,
+                    "k_failed_or_diverged" + sfx: kbad, "k_classes" + sfx: kcl})
+        agr["speed_" + start], agr["k_" + start] = o, ko
+    value = fresh_of(agr)
+    rec.update({"margins": {n: agr[n] - g for n, g in GOALS.items()}, "fresh_score": value})
+    return rec, value
+
+
 def k_grid(step):
     return np.round(np.arange(1.0, 10.0 + 1e-9, step), 10)
 
@@ -265,7 +302,7 @@ def search(args):
     names = list(ranges)
     bounds = [(math.log(lo), math.log(hi)) if log else (lo, hi) for lo, hi, log, _ in ranges.values()]
     integrality = [log is None for _, _, log, _ in ranges.values()]
-    phase = ("de" if not args.around else "de-local") + ("-joint" if args.joint else "")
+    phase = ("de" if not args.around else "de-local") + ("-fresh" if args.fresh else "-joint" if args.joint else "")
 
     def decode(z):
         values = {n: (math.exp(v) if ranges[n][2] else float(v)) for n, v in zip(names, z)}
@@ -281,6 +318,21 @@ def search(args):
             raise OutOfTime
         values = decode(z)
         system = system_of(values)
+        if args.fresh:
+            got, value = score_fresh(system, values[K_RPM], speeds, ks, args.transient, args.poincare,
+                                     args.threads, args.lyapunov_periods)
+            rec = {"values": values, "phase": phase, "grid_rpm": [500.0, 3000.0, args.step],
+                   "grid_K": [1.0, 10.0, args.k_step], "transient": args.transient, "samples": args.poincare,
+                   "start": "up,fresh", "seed": args.seed, "k_rpm": values[K_RPM], **got}
+            if c is not None:
+                rec.update({"around": c, "width": args.width})
+            results.append(rec)
+            save(args.out, results)
+            best = max(r["fresh_score"] for r in results if r["phase"] == phase)
+            print(f"{len(results)} speed {got['agreement']:.3f}/{got['agreement_fresh']:.3f} K "
+                  f"{got['k_agreement']:.3f}/{got['k_agreement_fresh']:.3f} at {values[K_RPM]:.0f} rpm "
+                  f"score {value:.3f} (best {best:.3f}) {time.perf_counter() - t0:.0f} s", flush=True)
+            return -value
         overall, per, bad, _ = score(system, speeds, args.transient, args.poincare, "up",
                                      args.threads, args.lyapunov_periods)
         rec = {"values": values, "agreement": overall, "per_class": per, "failed_or_diverged": bad,
@@ -306,13 +358,16 @@ def search(args):
     if args.x0_shipped:
         v = {**SHIPPED, K_RPM: 1150.0}
         x0 = [min(max(math.log(v[n]) if ranges[n][2] else v[n], lo), hi) for n, (lo, hi) in zip(names, bounds)]
+    elif args.fresh and c is not None:
+        # The local fresh-start stage starts from the centre itself (one member of the first population).
+        x0 = [min(max(math.log(c[n]) if ranges[n][2] else c[n], lo), hi) for n, (lo, hi) in zip(names, bounds)]
     try:
         differential_evolution(f, bounds, integrality=integrality, seed=args.seed, maxiter=args.maxiter,
                                popsize=args.popsize, polish=False, init="sobol", tol=0.0, updating="immediate",
                                x0=x0)
     except OutOfTime:
         print("time budget reached")
-    key = "joint" if args.joint else "agreement"
+    key = "fresh_score" if args.fresh else "joint" if args.joint else "agreement"
     de = sorted((r for r in results if r["phase"] == phase), key=lambda r: -r[key])
     for r in de[:5]:
         print(json.dumps(r))
@@ -323,7 +378,7 @@ def confirm(args):
     ks = k_grid(args.k_step)
     results = load(args.out)
     t0 = time.perf_counter()
-    key = "joint" if args.joint else "agreement"
+    key = "fresh_score" if args.fresh else "joint" if args.joint else "agreement"
     cands = sorted((r for r in results if r["phase"] == args.candidates and key in r and
                     (args.stiffness is None or STIFFNESS[int(round(r["values"]["mesh.stiffness"]))] == args.stiffness)),
                    key=lambda r: -r[key])
@@ -368,6 +423,28 @@ def confirm(args):
               f"{ {k: round(v, 3) for k, v in per.items()} }{text} {time.perf_counter() - t0:.0f} s", flush=True)
         return value
 
+    if args.fresh:
+        phase = "confirm-fresh" if args.phase == "confirm" else args.phase
+        for i, values in enumerate(picked):
+            if time.perf_counter() - t0 > args.budget:
+                print("time budget reached")
+                break
+            print("set", i, json.dumps(values), flush=True)
+            s = system_of(values)
+            got, value = score_fresh(s, values[K_RPM], speeds, ks, args.transient, args.poincare, args.threads,
+                                     args.lyapunov_periods)
+            f, rpm = coupled_modes(s)
+            results.append({"values": values, "phase": phase, "rank": i, "candidates": args.candidates,
+                            "grid_rpm": [500.0, 3000.0, args.step], "grid_K": [1.0, 10.0, args.k_step],
+                            "transient": args.transient, "samples": args.poincare,
+                            "lyapunov_periods": args.lyapunov_periods, "start": "up,fresh",
+                            "k_rpm": values[K_RPM], **got, "modes_hz": list(f), "mode_rpm": list(rpm),
+                            "te_over_static_deflection": te_ratio(s)})
+            save(args.out, results)
+            print(f"{phase} {i} speed {got['agreement']:.3f}/{got['agreement_fresh']:.3f} K "
+                  f"{got['k_agreement']:.3f}/{got['k_agreement_fresh']:.3f} at {values[K_RPM]:.1f} rpm "
+                  f"score {value:.3f} {time.perf_counter() - t0:.0f} s", flush=True)
+        return
     if args.include_preset:
         picked.insert(0, {**PRESET, K_RPM: args.k_rpm or 1150.0} if args.joint else PRESET)
     scores = []
@@ -454,10 +531,14 @@ def main():
     ap.add_argument("--include-shipped", action="store_true", help="kscan: also the shipped preset (as set 0)")
     ap.add_argument("--x0-shipped", action="store_true", help="search: the shipped preset in the first population")
     ap.add_argument("--joint", action="store_true", help="score the K sweep too: min(speed, K agreement)")
+    ap.add_argument("--fresh", action="store_true",
+                    help="with --joint: the fresh-start sweeps too; score = least margin to the four goals")
     ap.add_argument("--k-step", type=float, default=None, help="K grid step (search 0.1, confirm 0.05)")
     ap.add_argument("--k-rpm", type=float, default=None,
                     help="fixed K-sweep speed (rpm); default: searched in the paper's P2 window 1080-1160")
     args = ap.parse_args()
+    if args.fresh and not args.joint:
+        ap.error("--fresh needs --joint")
     if args.out is None:
         args.out = JOINT_OUT if args.joint else OUT
     if args.k_step is None:
