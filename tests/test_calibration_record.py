@@ -80,14 +80,28 @@ def test_set_b_meets_the_k_goals_at_the_cost_of_the_speed_sweep(cal, record):
 
 def test_no_confirmed_set_meets_all_four_goals(record):
     # The claim of docs/paper.md and the preset file, read off every full-grid confirmation.
-    by_set = {}
+    # Records of one start pair up by set; those of the fresh-start objective hold both starts.
+    by_set, four = {}, []
     for x in record:
-        if x["phase"].startswith("confirm") and x.get("grid_rpm", [0, 0, 0])[2] == 10.0 and "k_agreement" in x:
+        if not (x["phase"].startswith("confirm") and x.get("grid_rpm", [0, 0, 0])[2] == 10.0 and "k_agreement" in x):
+            continue
+        if x["start"] == "up,fresh":
+            four.append((x["agreement"], x["agreement_fresh"], x["k_agreement"], x["k_agreement_fresh"]))
+        else:
             key = (json.dumps(x["values"], sort_keys=True), round(x["k_rpm"], 2))
             by_set.setdefault(key, {})[x["start"]] = x
-    pairs = [v for v in by_set.values() if set(v) == {"up", "fresh"}]
-    assert len(pairs) >= 30
-    for v in pairs:
-        met = (v["up"]["agreement"] >= 0.62 and v["fresh"]["agreement"] >= 0.58
-               and v["up"]["k_agreement"] >= 0.62 and v["fresh"]["k_agreement"] >= 0.58)
-        assert not met
+    four += [(v["up"]["agreement"], v["fresh"]["agreement"], v["up"]["k_agreement"], v["fresh"]["k_agreement"])
+             for v in by_set.values() if set(v) == {"up", "fresh"}]
+    assert len(four) >= 60
+    for speed_up, speed_fresh, k_up, k_fresh in four:
+        assert not (speed_up >= 0.62 and speed_fresh >= 0.58 and k_up >= 0.62 and k_fresh >= 0.58)
+
+
+def test_fresh_objective_best_set_misses_the_speed_up_sweep_goal(cal, record):
+    # docs/paper.md: the best set of the fresh-start objective, 0.598 / 0.594 speed, 0.690 / 0.571 K.
+    entry = max((x for x in record if x["phase"] == "confirm-fresh-top30"), key=lambda x: x["fresh_score"])
+    for start, sfx in (("up", ""), ("fresh", "_fresh")):
+        speed, k = _rescore(cal, {**entry, "start": start})
+        assert speed == pytest.approx(entry["agreement" + sfx], abs=TOL)
+        assert k == pytest.approx(entry["k_agreement" + sfx], abs=TOL)
+    assert entry["agreement"] < 0.62
