@@ -50,10 +50,7 @@ from gearcore import presets
 from gearcore.config import drive_from_dict, tomllib
 from gearcore.sweep import bifurcation
 
-try:
-    from gearcore.classify import classes_of, regime_table
-except ImportError:
-    from gearcore.paper import classes_of, regime_table
+from gearcore.classify import classes_of, per_class, regime_table
 from gearcore.paper import PAPER_K, PAPER_SPEED
 
 # name: (low, high, log-scaled?, reason). Factors multiply the solid-disc value of the gear body.
@@ -198,32 +195,25 @@ def te_ratio(system, rpm=1500.0):
     return system.te_amplitude / (system.mean_mesh_force(rpm) / system.mean_mesh_stiffness)
 
 
-def score(system, speeds, transient, samples, start, threads, lyapunov_periods):
-    r = bifurcation(system, "rpm", speeds, transient=transient, samples=samples, threads=threads,
+def _sweep_score(system, param, grid, intervals, rpm, transient, samples, start, threads, lyapunov_periods):
+    """(overall, per class, failed, classes) of one sweep, scored as the report scores it
+    (classes_of with the Lyapunov exponent, regime_table against the paper's intervals)."""
+    r = bifurcation(system, param, grid, rpm=rpm, transient=transient, samples=samples, threads=threads,
                     start=start, method="propagator", lyapunov=True, lyapunov_periods=lyapunov_periods)
     classes = classes_of(r)
-    rows, overall = regime_table(speeds, classes, PAPER_SPEED)
-    return overall, per_class_of(rows), int((r.status != "ok").sum()), list(classes)
+    rows, overall = regime_table(grid, classes, intervals)
+    return overall, per_class(rows), int((r.status != "ok").sum()), list(classes)
 
 
-def per_class_of(rows):
-    """Agreement per paper class (fraction of the grid points of that class's intervals)."""
-    per = {}
-    for lo, hi, want, n, found, frac in rows:
-        if n:
-            a, t = per.get(want, (0.0, 0))
-            per[want] = (a + frac * n, t + n)
-    return {k: a / t for k, (a, t) in per.items()}
+def score(system, speeds, transient, samples, start, threads, lyapunov_periods):
+    """The speed sweep (section 4.1) of a set: see _sweep_score."""
+    return _sweep_score(system, "rpm", speeds, PAPER_SPEED, None, transient, samples, start, threads,
+                        lyapunov_periods)
 
 
 def score_k(system, rpm, ks, transient, samples, start, threads, lyapunov_periods):
-    """(overall, per class, failed, classes) of the K sweep at ``rpm``, scored as the report scores it
-    (classes_of with the Lyapunov exponent, regime_table against PAPER_K)."""
-    r = bifurcation(system, "K", ks, rpm=rpm, transient=transient, samples=samples, threads=threads,
-                    start=start, method="propagator", lyapunov=True, lyapunov_periods=lyapunov_periods)
-    classes = classes_of(r)
-    rows, overall = regime_table(ks, classes, PAPER_K)
-    return overall, per_class_of(rows), int((r.status != "ok").sum()), list(classes)
+    """The K sweep (section 4.2) of a set at ``rpm``: see _sweep_score."""
+    return _sweep_score(system, "K", ks, PAPER_K, rpm, transient, samples, start, threads, lyapunov_periods)
 
 
 def joint_of(speed, k):
@@ -354,13 +344,17 @@ def search(args):
               f"{time.perf_counter() - t0:.0f} s", flush=True)
         return -value
 
+    def encode(values):
+        """decode's inverse, clipped to the bounds: a set as a member of the first population."""
+        return [min(max(math.log(values[n]) if ranges[n][2] else values[n], lo), hi)
+                for n, (lo, hi) in zip(names, bounds)]
+
     x0 = None
     if args.x0_shipped:
-        v = {**SHIPPED, K_RPM: 1150.0}
-        x0 = [min(max(math.log(v[n]) if ranges[n][2] else v[n], lo), hi) for n, (lo, hi) in zip(names, bounds)]
+        x0 = encode({**SHIPPED, K_RPM: 1150.0})
     elif args.fresh and c is not None:
         # The local fresh-start stage starts from the centre itself (one member of the first population).
-        x0 = [min(max(math.log(c[n]) if ranges[n][2] else c[n], lo), hi) for n, (lo, hi) in zip(names, bounds)]
+        x0 = encode(c)
     try:
         differential_evolution(f, bounds, integrality=integrality, seed=args.seed, maxiter=args.maxiter,
                                popsize=args.popsize, polish=False, init="sobol", tol=0.0, updating="immediate",

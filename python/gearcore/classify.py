@@ -4,7 +4,7 @@
 
 import numpy as np
 
-__all__ = ["CHAOS_THRESHOLD", "class_of", "classes_of", "floquet_classes", "regime_table"]
+__all__ = ["CHAOS_THRESHOLD", "class_of", "classes_of", "floquet_classes", "per_class", "regime_table"]
 
 # A non-periodic point is chaotic when its largest Lyapunov exponent (per unit tau) exceeds this;
 # below it the response is quasi-periodic or still settling (the gear bearing mode of the paper's
@@ -118,3 +118,28 @@ def floquet_classes(result):
 
 
 _floquet_class = floquet_classes  # the name paper.py used
+
+
+def per_class(rows):
+    """Agreement per paper class: over the grid points of all of that class's intervals, the
+    fraction that agrees (``rows`` as :func:`regime_table` returns them; classes without a grid
+    point are left out).
+
+    Returns
+    -------
+    dict
+        class name -> fraction in [0, 1], in the order the classes first appear.
+
+    Examples
+    --------
+    >>> rows, _ = regime_table([1.0, 2.0, 3.0], ["P1", "P2", "P2"], [(1.0, 2.0, "P1"), (3.0, 3.0, "P2")])
+    >>> per_class(rows)
+    {'P1': 0.5, 'P2': 1.0}
+    """
+    acc = {}
+    for lo, hi, want, n, found, frac in rows:
+        if n:
+            a, t = acc.get(want, (0.0, 0))
+            acc[want] = (a + frac * n, t + n)
+    return {k: a / t for k, (a, t) in acc.items()}
+

@@ -20,7 +20,7 @@ from .simulate import simulate
 from .system import Adhesion
 from . import paper_census, paper_continuation as branches, paper_period2, paper_responses
 from .classify import (CHAOS_THRESHOLD, class_of, classes_of, floquet_classes,  # noqa: F401
-                       regime_table)
+                       per_class, regime_table)
 
 __all__ = ["CHAOS_THRESHOLD", "PAPER_SPEED", "PAPER_K", "PAPER_FLOQUET_SPEED", "PAPER_FLOQUET_K",
            "Settings", "class_of", "classes_of", "regime_table", "reproduce"]
@@ -185,13 +185,8 @@ def _regime_block(rep, title, unit, values, classes, intervals):
     rep.h(3, title)
     rep.table([f"interval ({unit})", "paper", "grid points", "gearcore finds", "agreement"],
               [(f"{lo:g}-{hi:g}", want, n, found, _fmt(frac)) for lo, hi, want, n, found, frac in rows])
-    per_class = {}
-    for lo, hi, want, n, found, frac in rows:
-        if n:
-            a, t = per_class.get(want, (0, 0))
-            per_class[want] = (a + frac * n, t + n)
     rep.p(f"Agreement over all stated intervals: {_fmt(overall)} of the grid points. Per class: "
-          + ", ".join(f"{k} {_fmt(a / t)}" for k, (a, t) in per_class.items()) + ".")
+          + ", ".join(f"{k} {_fmt(v)}" for k, v in per_class(rows).items()) + ".")
     return rows, overall
 
 
