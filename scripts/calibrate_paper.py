@@ -15,7 +15,10 @@
 # ties of the least going to the better mean of the four (a 1e-3 weight), so a score >= 0 means all
 # four goals are met; each set is recorded once with both starts' agreements, overall and per class
 # (phases "de-fresh" / "de-local-fresh", confirm --fresh "confirm-fresh" by default).
-"""Usage:
+# With --k-windows the K-sweep speed is searched over all three of the paper's P2 speed windows
+# (1080-1160, 2000-2110, 2680-2830 rpm), each a speed where its K sweep's P2 at K = 2 is possible
+# (phase suffix "-windows"); with --around, within the window that holds the centre's K speed.
+r"""Usage:
   search:  .venv/bin/python scripts/calibrate_paper.py search [--maxiter N] [--popsize P] [--budget S]
   local:   .venv/bin/python scripts/calibrate_paper.py search --around '{JSON set}' --width 0.2 --step 25
   rescore: .venv/bin/python scripts/calibrate_paper.py confirm --candidates de-local --phase rescore \
@@ -28,6 +31,9 @@
   fresh:   search/confirm --joint --fresh (both starts of both sweeps in the objective), e.g.
            search --joint --fresh --around '{JSON set with k_sweep.rpm}' --step 25 --transient 1500;
            confirm --joint --fresh --candidates de-local-fresh --top 6
+  global:  search --joint --fresh --k-windows --step 50 --transient 1000 --threads 2 --popsize 4 \
+               --maxiter 100 --budget 4500 --seed 31 --x0 '{JSON set}';
+           confirm --joint --fresh --candidates de-fresh-windows --phase confirm-fresh-windows --top 16
 
 ``search`` appends every evaluated set (values, agreement overall and per class, grid, transient,
 sweep start) to docs/data/calibration_paper_wide.json (the 9-parameter search before the motor
@@ -114,6 +120,34 @@ JOINT_OUT = os.path.join(os.path.dirname(__file__), "..", "docs", "data", "calib
 # (section 4.1), since its K sweep has P2 at the nominal K = 2 and the paper states no speed.
 K_RPM = "k_sweep.rpm"
 K_RPM_RANGE = (1080.0, 1160.0)
+# With --k-windows the K-sweep speed may lie in any of the paper's three P2 speed windows (section
+# 4.1): each has P2 at the nominal supports, so each is a speed the K sweep's P2 at K = 2 allows.
+K_RPM_WINDOWS = ((1080.0, 1160.0), (2000.0, 2110.0), (2680.0, 2830.0))
+K_WINDOW_SPAN = sum(hi - lo for lo, hi in K_RPM_WINDOWS)
+
+
+def rpm_of_position(u):
+    """The speed (rpm) at position u (rpm) along the windows laid end to end: DE's variable."""
+    for lo, hi in K_RPM_WINDOWS[:-1]:
+        if u < hi - lo:
+            return lo + max(u, 0.0)
+        u -= hi - lo
+    lo, hi = K_RPM_WINDOWS[-1]
+    return min(lo + u, hi)
+
+
+def position_of_rpm(rpm):
+    """rpm_of_position's inverse; a speed between windows goes to the nearest window edge."""
+    u, best = 0.0, None
+    for i, (lo, hi) in enumerate(K_RPM_WINDOWS):
+        # A window's upper edge, where the next window starts, is kept just inside the window.
+        top = hi - lo if i == len(K_RPM_WINDOWS) - 1 else (hi - lo) * (1 - 1e-12)
+        here = u + min(max(rpm - lo, 0.0), top)
+        dist = max(lo - rpm, rpm - hi, 0.0)
+        if best is None or dist < best[0]:
+            best = (dist, here)
+        u += hi - lo
+    return best[1]
 
 
 def base_data():
@@ -279,11 +313,17 @@ def search(args):
     ranges = dict(RANGES)
     if args.joint and args.k_rpm is None:
         ranges[K_RPM] = (*K_RPM_RANGE, False, "the paper's P2 speed window (section 4.1)")
-    c = None
+    c = {**DEFAULTS, **json.loads(args.around)} if args.around else None
+    positions = args.k_windows and c is None
+    if args.joint and args.k_rpm is None and args.k_windows:
+        if positions:
+            ranges[K_RPM] = (0.0, K_WINDOW_SPAN, False, "the paper's three P2 speed windows (section 4.1)")
+        else:
+            lo, hi = min(K_RPM_WINDOWS, key=lambda w: max(w[0] - c[K_RPM], c[K_RPM] - w[1], 0.0))
+            ranges[K_RPM] = (lo, hi, False, "the paper's P2 speed window holding the centre's K speed")
     if args.around:
         # A second, local stage: +-width (relative) around a confirmed set, kept in the ranges, the
         # stiffness option fixed at that set's.
-        c = {**DEFAULTS, **json.loads(args.around)}
         for n, (lo, hi, log, why) in list(ranges.items()):
             if log is None:
                 ranges[n] = (c[n], c[n], None, why)
@@ -293,11 +333,17 @@ def search(args):
     bounds = [(math.log(lo), math.log(hi)) if log else (lo, hi) for lo, hi, log, _ in ranges.values()]
     integrality = [log is None for _, _, log, _ in ranges.values()]
     phase = ("de" if not args.around else "de-local") + ("-fresh" if args.fresh else "-joint" if args.joint else "")
+    if args.k_windows:
+        phase += "-windows"
+    if args.step == 10.0 and args.k_step == 0.05:
+        phase += "-full"  # searched on the report's own grids, as confirm scores
 
     def decode(z):
         values = {n: (math.exp(v) if ranges[n][2] else float(v)) for n, v in zip(names, z)}
         if args.joint and args.k_rpm is not None:
             values[K_RPM] = float(args.k_rpm)
+        elif positions:
+            values[K_RPM] = rpm_of_position(values[K_RPM])
         return values
 
     class OutOfTime(Exception):
@@ -346,11 +392,15 @@ def search(args):
 
     def encode(values):
         """decode's inverse, clipped to the bounds: a set as a member of the first population."""
+        if positions:
+            values = {**values, K_RPM: position_of_rpm(values[K_RPM])}
         return [min(max(math.log(values[n]) if ranges[n][2] else values[n], lo), hi)
                 for n, (lo, hi) in zip(names, bounds)]
 
     x0 = None
-    if args.x0_shipped:
+    if args.x0:
+        x0 = encode({**DEFAULTS, **json.loads(args.x0)})
+    elif args.x0_shipped:
         x0 = encode({**SHIPPED, K_RPM: 1150.0})
     elif args.fresh and c is not None:
         # The local fresh-start stage starts from the centre itself (one member of the first population).
@@ -419,6 +469,7 @@ def confirm(args):
 
     if args.fresh:
         phase = "confirm-fresh" if args.phase == "confirm" else args.phase
+        scores = []
         for i, values in enumerate(picked):
             if time.perf_counter() - t0 > args.budget:
                 print("time budget reached")
@@ -438,6 +489,27 @@ def confirm(args):
             print(f"{phase} {i} speed {got['agreement']:.3f}/{got['agreement_fresh']:.3f} K "
                   f"{got['k_agreement']:.3f}/{got['k_agreement_fresh']:.3f} at {values[K_RPM]:.1f} rpm "
                   f"score {value:.3f} {time.perf_counter() - t0:.0f} s", flush=True)
+            scores.append(value)
+        if args.robust and scores:
+            # +-5 % of each drive parameter of the best set, all four sweeps; the K-sweep speed is the
+            # sweep's operating point, not a property of the drive, so it is kept.
+            base = picked[int(np.argmax(scores))]
+            print("robustness of", json.dumps(base), flush=True)
+            for n in NAMES:
+                if RANGES[n][2] is None:
+                    continue
+                for sgn in (-1, 1):
+                    v = {**base, n: base[n] * (1 + 0.05 * sgn)}
+                    got, value = score_fresh(system_of(v), v[K_RPM], speeds, ks, args.transient, args.poincare,
+                                             args.threads, args.lyapunov_periods)
+                    results.append({"values": v, "phase": "robust-fresh", "perturbed": n, "by": 0.05 * sgn,
+                                    "grid_rpm": [500.0, 3000.0, args.step], "grid_K": [1.0, 10.0, args.k_step],
+                                    "transient": args.transient, "samples": args.poincare,
+                                    "lyapunov_periods": args.lyapunov_periods, "start": "up,fresh",
+                                    "k_rpm": v[K_RPM], **got})
+                    save(args.out, results)
+                    print(f"robust {n} {0.05 * sgn:+.2f} speed {got['agreement']:.3f}/{got['agreement_fresh']:.3f}"
+                          f" K {got['k_agreement']:.3f}/{got['k_agreement_fresh']:.3f} score {value:.3f}", flush=True)
         return
     if args.include_preset:
         picked.insert(0, {**PRESET, K_RPM: args.k_rpm or 1150.0} if args.joint else PRESET)
@@ -530,7 +602,13 @@ def main():
     ap.add_argument("--k-step", type=float, default=None, help="K grid step (search 0.1, confirm 0.05)")
     ap.add_argument("--k-rpm", type=float, default=None,
                     help="fixed K-sweep speed (rpm); default: searched in the paper's P2 window 1080-1160")
+    ap.add_argument("--k-windows", action="store_true",
+                    help="search: the K-sweep speed in any of the paper's P2 windows (1080-1160, 2000-2110, "
+                         "2680-2830 rpm); with --around, in the centre's window")
+    ap.add_argument("--x0", default=None, help="search: a JSON set as one member of the first population")
     args = ap.parse_args()
+    if args.k_windows and (not args.joint or args.k_rpm is not None):
+        ap.error("--k-windows needs --joint and no --k-rpm")
     if args.fresh and not args.joint:
         ap.error("--fresh needs --joint")
     if args.out is None:

@@ -79,11 +79,13 @@ def test_set_b_meets_the_k_goals_at_the_cost_of_the_speed_sweep(cal, record):
 
 
 def test_no_confirmed_set_meets_all_four_goals(record):
-    # The claim of docs/paper.md and the preset file, read off every full-grid confirmation.
+    # The claim of docs/paper.md and the preset file, read off every full-grid record (confirmations,
+    # robustness, and the search stage scored on the full grids).
     # Records of one start pair up by set; those of the fresh-start objective hold both starts.
     by_set, four = {}, []
     for x in record:
-        if not (x["phase"].startswith("confirm") and x.get("grid_rpm", [0, 0, 0])[2] == 10.0 and "k_agreement" in x):
+        full_grid = x["phase"].startswith(("confirm", "robust")) or x["phase"].endswith("-full")
+        if not (full_grid and x.get("grid_rpm", [0, 0, 0])[2] == 10.0 and "k_agreement" in x):
             continue
         if x["start"] == "up,fresh":
             four.append((x["agreement"], x["agreement_fresh"], x["k_agreement"], x["k_agreement_fresh"]))
@@ -92,7 +94,7 @@ def test_no_confirmed_set_meets_all_four_goals(record):
             by_set.setdefault(key, {})[x["start"]] = x
     four += [(v["up"]["agreement"], v["fresh"]["agreement"], v["up"]["k_agreement"], v["fresh"]["k_agreement"])
              for v in by_set.values() if set(v) == {"up", "fresh"}]
-    assert len(four) >= 60
+    assert len(four) >= 340
     for speed_up, speed_fresh, k_up, k_fresh in four:
         assert not (speed_up >= 0.62 and speed_fresh >= 0.58 and k_up >= 0.62 and k_fresh >= 0.58)
 
@@ -105,3 +107,38 @@ def test_fresh_objective_best_set_misses_the_speed_up_sweep_goal(cal, record):
         assert speed == pytest.approx(entry["agreement" + sfx], abs=TOL)
         assert k == pytest.approx(entry["k_agreement" + sfx], abs=TOL)
     assert entry["agreement"] < 0.62
+
+
+def test_set_c_reproduces_period_2_over_speed_and_chaos_over_k(cal, record):
+    # docs/paper.md, set C (the three-window search, K at 2746 rpm): speed 0.598 / 0.602, K 0.717 /
+    # 0.658; per class over speed P2 0.32 and P4 0.00, over K (up) chaos 0.29.
+    entry = max((x for x in record if x["phase"] == "confirm-fresh-windows"), key=lambda x: x["fresh_score"])
+    assert 2680.0 <= entry["k_rpm"] <= 2830.0
+    system = cal.system_of(entry["values"])
+    speeds = np.arange(500.0, 3000.0 + 1e-9, 10.0)
+    ks = cal.k_grid(0.05)
+    got = {}
+    for start, sfx in (("up", ""), ("fresh", "_fresh")):
+        speed, per, _, _ = cal.score(system, speeds, 6000, 64, start, 2, 500)
+        k, k_per, _, _ = cal.score_k(system, entry["k_rpm"], ks, 6000, 64, start, 2, 500)
+        assert speed == pytest.approx(entry["agreement" + sfx], abs=TOL)
+        assert k == pytest.approx(entry["k_agreement" + sfx], abs=TOL)
+        got[start] = (speed, per, k, k_per)
+    (speed_up, per_up, k_up, k_per_up), (speed_fresh, _, k_fresh, _) = got["up"], got["fresh"]
+    assert speed_up < 0.62 and speed_fresh >= 0.58 and k_up >= 0.62 and k_fresh >= 0.58
+    assert per_up["P2"] >= 0.25 and per_up["P4"] == 0.0
+    assert k_per_up["chaos"] >= 0.2
+
+
+def test_k_windows_map_the_search_variable_onto_the_three_p2_windows(cal):
+    # --k-windows: one search variable laid along the paper's three P2 windows end to end.
+    assert cal.K_WINDOW_SPAN == pytest.approx(80.0 + 110.0 + 150.0)
+    assert cal.rpm_of_position(0.0) == 1080.0 and cal.rpm_of_position(cal.K_WINDOW_SPAN) == 2830.0
+    assert cal.rpm_of_position(100.0) == pytest.approx(2020.0)
+    assert cal.rpm_of_position(200.0) == pytest.approx(2690.0)
+    for rpm in (1080.0, 1124.0, 1160.0, 2000.0, 2050.0, 2110.0, 2680.0, 2750.0, 2830.0):
+        assert cal.rpm_of_position(cal.position_of_rpm(rpm)) == pytest.approx(rpm)
+    # A speed between windows is taken to the nearest window edge.
+    assert cal.rpm_of_position(cal.position_of_rpm(1500.0)) == pytest.approx(1160.0)
+    assert cal.rpm_of_position(cal.position_of_rpm(2500.0)) == pytest.approx(2680.0)
+    assert cal.rpm_of_position(cal.position_of_rpm(3000.0)) == pytest.approx(2830.0)
