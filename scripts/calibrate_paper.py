@@ -136,18 +136,24 @@ def rpm_of_position(u):
     return min(lo + u, hi)
 
 
+def window_distance(rpm, window):
+    """How far (rpm) a speed lies outside a window; 0 inside it."""
+    lo, hi = window
+    return max(lo - rpm, rpm - hi, 0.0)
+
+
+def window_of(rpm):
+    """The index of the P2 window nearest to a speed (the first of equally near ones)."""
+    return min(range(len(K_RPM_WINDOWS)), key=lambda i: window_distance(rpm, K_RPM_WINDOWS[i]))
+
+
 def position_of_rpm(rpm):
     """rpm_of_position's inverse; a speed between windows goes to the nearest window edge."""
-    u, best = 0.0, None
-    for i, (lo, hi) in enumerate(K_RPM_WINDOWS):
-        # A window's upper edge, where the next window starts, is kept just inside the window.
-        top = hi - lo if i == len(K_RPM_WINDOWS) - 1 else (hi - lo) * (1 - 1e-12)
-        here = u + min(max(rpm - lo, 0.0), top)
-        dist = max(lo - rpm, rpm - hi, 0.0)
-        if best is None or dist < best[0]:
-            best = (dist, here)
-        u += hi - lo
-    return best[1]
+    i = window_of(rpm)
+    lo, hi = K_RPM_WINDOWS[i]
+    # A window's upper edge, where the next window starts, is kept just inside the window.
+    top = hi - lo if i == len(K_RPM_WINDOWS) - 1 else (hi - lo) * (1 - 1e-12)
+    return sum(b - a for a, b in K_RPM_WINDOWS[:i]) + min(max(rpm - lo, 0.0), top)
 
 
 def base_data():
@@ -300,6 +306,23 @@ def save(path, results):
     os.replace(tmp, path)
 
 
+def fresh_record(values, phase, got, args, **extra):
+    """One recorded set with both starts of both sweeps (score_fresh's ``got``) and its grids."""
+    return {"values": values, "phase": phase, **extra, "grid_rpm": [500.0, 3000.0, args.step],
+            "grid_K": [1.0, 10.0, args.k_step], "transient": args.transient, "samples": args.poincare,
+            "lyapunov_periods": args.lyapunov_periods, "start": "up,fresh", "k_rpm": values[K_RPM], **got}
+
+
+def perturbed(base, names, by=0.05):
+    """(name, relative change, set) for +-by of each continuous parameter of ``base`` in ``names``
+    (the integer options, stiffness and load law, are not perturbed)."""
+    for n in names:
+        if n in RANGES and RANGES[n][2] is None:
+            continue
+        for sgn in (-1, 1):
+            yield n, by * sgn, {**base, n: base[n] * (1 + by * sgn)}
+
+
 def to_values(x):
     return {n: float(v) for n, v in zip(NAMES, x)}
 
@@ -319,7 +342,7 @@ def search(args):
         if positions:
             ranges[K_RPM] = (0.0, K_WINDOW_SPAN, False, "the paper's three P2 speed windows (section 4.1)")
         else:
-            lo, hi = min(K_RPM_WINDOWS, key=lambda w: max(w[0] - c[K_RPM], c[K_RPM] - w[1], 0.0))
+            lo, hi = K_RPM_WINDOWS[window_of(c[K_RPM])]
             ranges[K_RPM] = (lo, hi, False, "the paper's P2 speed window holding the centre's K speed")
     if args.around:
         # A second, local stage: +-width (relative) around a confirmed set, kept in the ranges, the
@@ -357,9 +380,7 @@ def search(args):
         if args.fresh:
             got, value = score_fresh(system, values[K_RPM], speeds, ks, args.transient, args.poincare,
                                      args.threads, args.lyapunov_periods)
-            rec = {"values": values, "phase": phase, "grid_rpm": [500.0, 3000.0, args.step],
-                   "grid_K": [1.0, 10.0, args.k_step], "transient": args.transient, "samples": args.poincare,
-                   "start": "up,fresh", "seed": args.seed, "k_rpm": values[K_RPM], **got}
+            rec = fresh_record(values, phase, got, args, seed=args.seed)
             if c is not None:
                 rec.update({"around": c, "width": args.width})
             results.append(rec)
@@ -479,12 +500,9 @@ def confirm(args):
             got, value = score_fresh(s, values[K_RPM], speeds, ks, args.transient, args.poincare, args.threads,
                                      args.lyapunov_periods)
             f, rpm = coupled_modes(s)
-            results.append({"values": values, "phase": phase, "rank": i, "candidates": args.candidates,
-                            "grid_rpm": [500.0, 3000.0, args.step], "grid_K": [1.0, 10.0, args.k_step],
-                            "transient": args.transient, "samples": args.poincare,
-                            "lyapunov_periods": args.lyapunov_periods, "start": "up,fresh",
-                            "k_rpm": values[K_RPM], **got, "modes_hz": list(f), "mode_rpm": list(rpm),
-                            "te_over_static_deflection": te_ratio(s)})
+            results.append(fresh_record(values, phase, got, args, rank=i, candidates=args.candidates,
+                                        modes_hz=list(f), mode_rpm=list(rpm),
+                                        te_over_static_deflection=te_ratio(s)))
             save(args.out, results)
             print(f"{phase} {i} speed {got['agreement']:.3f}/{got['agreement_fresh']:.3f} K "
                   f"{got['k_agreement']:.3f}/{got['k_agreement_fresh']:.3f} at {values[K_RPM]:.1f} rpm "
@@ -495,21 +513,13 @@ def confirm(args):
             # sweep's operating point, not a property of the drive, so it is kept.
             base = picked[int(np.argmax(scores))]
             print("robustness of", json.dumps(base), flush=True)
-            for n in NAMES:
-                if RANGES[n][2] is None:
-                    continue
-                for sgn in (-1, 1):
-                    v = {**base, n: base[n] * (1 + 0.05 * sgn)}
-                    got, value = score_fresh(system_of(v), v[K_RPM], speeds, ks, args.transient, args.poincare,
-                                             args.threads, args.lyapunov_periods)
-                    results.append({"values": v, "phase": "robust-fresh", "perturbed": n, "by": 0.05 * sgn,
-                                    "grid_rpm": [500.0, 3000.0, args.step], "grid_K": [1.0, 10.0, args.k_step],
-                                    "transient": args.transient, "samples": args.poincare,
-                                    "lyapunov_periods": args.lyapunov_periods, "start": "up,fresh",
-                                    "k_rpm": v[K_RPM], **got})
-                    save(args.out, results)
-                    print(f"robust {n} {0.05 * sgn:+.2f} speed {got['agreement']:.3f}/{got['agreement_fresh']:.3f}"
-                          f" K {got['k_agreement']:.3f}/{got['k_agreement_fresh']:.3f} score {value:.3f}", flush=True)
+            for n, by, v in perturbed(base, NAMES):
+                got, value = score_fresh(system_of(v), v[K_RPM], speeds, ks, args.transient, args.poincare,
+                                         args.threads, args.lyapunov_periods)
+                results.append(fresh_record(v, "robust-fresh", got, args, perturbed=n, by=by))
+                save(args.out, results)
+                print(f"robust {n} {by:+.2f} speed {got['agreement']:.3f}/{got['agreement_fresh']:.3f}"
+                      f" K {got['k_agreement']:.3f}/{got['k_agreement_fresh']:.3f} score {value:.3f}", flush=True)
         return
     if args.include_preset:
         picked.insert(0, {**PRESET, K_RPM: args.k_rpm or 1150.0} if args.joint else PRESET)
@@ -522,13 +532,8 @@ def confirm(args):
         # The set whose worse confirmed score (up-sweep or fresh) is best.
         base = picked[int(np.argmax(scores))]
         print("robustness of", json.dumps(base), flush=True)
-        for n in names:
-            if n in RANGES and RANGES[n][2] is None:
-                continue
-            for sgn in (-1, 1):
-                v = dict(base)
-                v[n] = base[n] * (1 + 0.05 * sgn)
-                run(v, "robust", args.robust_start, {"perturbed": n, "by": 0.05 * sgn})
+        for n, by, v in perturbed(base, names):
+            run(v, "robust", args.robust_start, {"perturbed": n, "by": by})
 
 
 def kscan(args):

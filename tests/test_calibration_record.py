@@ -142,3 +142,15 @@ def test_k_windows_map_the_search_variable_onto_the_three_p2_windows(cal):
     assert cal.rpm_of_position(cal.position_of_rpm(1500.0)) == pytest.approx(1160.0)
     assert cal.rpm_of_position(cal.position_of_rpm(2500.0)) == pytest.approx(2680.0)
     assert cal.rpm_of_position(cal.position_of_rpm(3000.0)) == pytest.approx(2830.0)
+    # The --around stage searches the window nearest to its centre's K speed.
+    assert [cal.window_of(r) for r in (1000.0, 1500.0, 1700.0, 2500.0, 3000.0)] == [0, 0, 1, 2, 2]
+
+
+def test_robustness_perturbs_each_continuous_parameter_both_ways(cal):
+    # +-5 % of the nine continuous drive parameters; the stiffness option and the load law are kept.
+    base = {**cal.SHIPPED, cal.K_RPM: 2746.0}
+    got = list(cal.perturbed(base, cal.NAMES))
+    assert len(got) == 18 and {n for n, _, _ in got} == set(cal.NAMES) - {"mesh.stiffness", "motor.law"}
+    for n, by, v in got:
+        assert v[n] == pytest.approx(base[n] * (1 + by)) and abs(by) == 0.05
+        assert all(v[m] == base[m] for m in base if m != n)
