@@ -154,3 +154,22 @@ def test_robustness_perturbs_each_continuous_parameter_both_ways(cal):
     for n, by, v in got:
         assert v[n] == pytest.approx(base[n] * (1 + by)) and abs(by) == 0.05
         assert all(v[m] == base[m] for m in base if m != n)
+
+
+def test_shipped_preset_k_sweep_misses_the_fresh_goal_at_every_speed(cal, record):
+    # docs/paper.md and the preset file: the shipped set's K sweep, every 20 rpm from 500 to 3000 rpm
+    # (kscan --include-shipped), reaches 0.62 as an up-sweep only at 1220-1300 rpm, through a period-2
+    # orbit that fresh starts do not reach, and never 0.58 from fresh starts.
+    scans = {(x["k_rpm"], x["start"]): x for x in record if x["phase"] == "k-rpm-scan"
+             and all(x["values"][n] == v for n, v in cal.SHIPPED.items())}
+    speeds = np.arange(500.0, 3000.0 + 1e-9, 20.0)
+    assert set(scans) == {(float(s), start) for s in speeds for start in ("up", "fresh")}
+    assert max(x["k_agreement"] for (_, start), x in scans.items() if start == "fresh") < 0.58
+    met = sorted(rpm for (rpm, start), x in scans.items() if start == "up" and x["k_agreement"] >= 0.62)
+    assert met and 1200.0 < met[0] and met[-1] <= 1300.0
+    for start in ("up", "fresh"):
+        entry = scans[(1240.0, start)]
+        assert entry["grid_K"][2] == 0.05 and entry["transient"] == 6000
+        _, k = _rescore(cal, entry, speed=False)
+        assert k == pytest.approx(entry["k_agreement"], abs=TOL)
+    assert scans[(1240.0, "up")]["k_per_class"]["P2"] > 0.3 > scans[(1240.0, "fresh")]["k_per_class"]["P2"]
