@@ -173,3 +173,23 @@ def test_shipped_preset_k_sweep_misses_the_fresh_goal_at_every_speed(cal, record
         _, k = _rescore(cal, entry, speed=False)
         assert k == pytest.approx(entry["k_agreement"], abs=TOL)
     assert scans[(1240.0, "up")]["k_per_class"]["P2"] > 0.3 > scans[(1240.0, "fresh")]["k_per_class"]["P2"]
+
+
+def test_paper_k_preset_is_set_c(cal, record):
+    # The second preset (presets/paper_k.toml) is set C, so the rebuild above vouches for it; its
+    # report's K sweep runs at set C's K speed.
+    import dataclasses
+
+    from gearcore import presets
+    from gearcore.paper import PRESET_K_SWEEP
+
+    entry = max((x for x in record if x["phase"] == "confirm-fresh-windows"), key=lambda x: x["fresh_score"])
+    want, got = cal.system_of(entry["values"]), presets.paper(preset="paper_k")
+    for f in dataclasses.fields(want):
+        a, b = getattr(want, f.name), getattr(got, f.name)
+        if isinstance(a, float):
+            assert b == pytest.approx(a, rel=1e-12, abs=0.0), f.name
+        elif f.name != "mesh_stiffness":
+            assert b == a, f.name
+    assert got.mesh_stiffness.mean == pytest.approx(want.mesh_stiffness.mean, rel=1e-12)
+    assert PRESET_K_SWEEP["paper_k"][0] == pytest.approx(entry["k_rpm"], abs=0.01)

@@ -9,6 +9,7 @@ import pytest
 
 import gearcore
 from gearcore.cli import main
+from gearcore.config import load_drive
 
 
 def test_help_lists_the_commands(capsys):
@@ -28,6 +29,13 @@ def test_stiffness_command(tmp_path, capsys):
     assert str(data["version"]) == gearcore.__version__
     assert (tmp_path / "mesh_stiffness.png").stat().st_size > 10_000
     assert (tmp_path / "mesh_stiffness.csv").read_text().startswith("phase_rad,")
+
+
+def test_preset_command_writes_either_preset(tmp_path, capsys):
+    assert main(["preset", "paper_k"]) == 0
+    assert capsys.readouterr().out == gearcore.presets.paper_file("paper_k").read_text()
+    assert main(["preset", "paper_k", "--out", str(tmp_path / "k.toml")]) == 0
+    assert load_drive(tmp_path / "k.toml").system.motor_power == 800000.0
 
 
 def test_simulate_command_with_an_edited_preset(tmp_path):
@@ -78,6 +86,9 @@ def test_kv_command(tmp_path):
     ["bifurcation", "paper", "--param", "nonsense", "--from", "1", "--to", "2", "--points", "3"],
     ["kv", "paper", "--from", "1000", "--to", "2000", "--points", "1"],
     ["kv", "paper", "--from", "-10", "--to", "2000", "--points", "3"],
+    ["paper", "--drive", "no-such-drive.toml", "--quick"],
+    ["paper", "--drive", "paper_k", "--k-rpm", "-5", "--quick"],
+    ["preset", "paper_x"],
 ])
 def test_bad_input_exits_nonzero_with_one_line(argv):
     p = subprocess.run([sys.executable, "-m", "gearcore", *argv], capture_output=True, text=True, timeout=120)

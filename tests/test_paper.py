@@ -5,7 +5,9 @@ import json
 import numpy as np
 import pytest
 
-from gearcore.paper import PAPER_K, PAPER_SPEED, class_of, regime_table, reproduce
+from gearcore import bifurcation, presets
+from gearcore.config import load_drive
+from gearcore.paper import PAPER_K, PAPER_SPEED, PRESET_K_SWEEP, _resolve_drive, class_of, regime_table, reproduce
 
 
 @pytest.fixture(scope="module")
@@ -36,12 +38,16 @@ def test_report_and_figures_exist(quick_run):
 def test_regime_tables_come_from_the_arrays(quick_run):
     out, summary = quick_run
     md = (out / "report.md").read_text()
-    for name, intervals, key in (("speed_sweep", PAPER_SPEED, "speed"), ("k_sweep", PAPER_K, "K")):
+    # The continuation up-sweeps (the figures' and the first tables') and the fresh-start sweeps.
+    for name, intervals, key, start in (("speed_sweep", PAPER_SPEED, "speed", None), ("k_sweep", PAPER_K, "K", None),
+                                        ("speed_sweep_fresh", PAPER_SPEED, "speed", "fresh"),
+                                        ("k_sweep_fresh", PAPER_K, "K", "fresh")):
         d = np.load(out / "data" / f"{name}.npz")
         classes = [class_of(p, s, l) for p, s, l in zip(d["period"], d["status"], d["lyapunov"])]
         rows, overall = regime_table(d["values"], classes, intervals)
-        assert overall == pytest.approx(summary[key]["agreement"])
-        for (lo, hi, want, n, found, frac), saved in zip(rows, summary[key]["rows"]):
+        table = summary[key] if start is None else summary[key][start]
+        assert overall == pytest.approx(table["agreement"])
+        for (lo, hi, want, n, found, frac), saved in zip(rows, table["rows"]):
             assert saved[3] == n and saved[4] == found
             line = f"| {lo:g}-{hi:g} | {want} | {n} | {found} |"
             assert line in md, line
@@ -58,3 +64,66 @@ def test_regime_table_arithmetic():
     assert rows[1][4] == "P2 x1, chaos x1" or rows[1][4] == "chaos x1, P2 x1"
     assert class_of(0) == "chaos" and class_of(2) == "P2" and class_of(1, "diverged") == "diverged"
     assert class_of(0, "ok", 0.01) == "chaos" and class_of(0, "ok", -1e-3) == "QP"
+
+
+def test_first_tables_score_the_continuation_up_sweep(quick_run):
+    # The figures' sweeps and the first regime tables are up-sweeps (the primary attractor, as a
+    # drive run up to speed meets it); the "fresh starts" tables start every point at rest.
+    out, summary = quick_run
+    st = summary["settings"]
+    for name, start in (("k_sweep", "up"), ("k_sweep_fresh", "fresh")):
+        d = np.load(out / "data" / f"{name}.npz")
+        r = bifurcation(presets.paper(), "K", d["values"], rpm=summary["k_sweep_rpm"], transient=st["transient"],
+                        samples=st["samples"], start=start, method=summary["method"], lyapunov=True,
+                        lyapunov_periods=st["lyapunov_periods"])
+        np.testing.assert_array_equal(r.period, d["period"])
+    up, fresh = (np.load(out / "data" / f"{n}.npz")["period"] for n in ("k_sweep", "k_sweep_fresh"))
+    assert np.any(up != fresh)      # on this grid the two starts do differ, so the check above can fail
+
+
+def test_report_on_a_drive_file_with_its_own_k_speed(tmp_path):
+    # Any 3-DOF drive file: here the paper_k preset with its comments stripped, so the report lists
+    # its values without sources, and the K sweep at the speed given.
+    text = "\n".join(line.split("#")[0].rstrip() for line in presets.paper_file("paper_k").read_text().splitlines())
+    path = tmp_path / "mine.toml"
+    path.write_text(text + "\n")
+    out = tmp_path / "report"
+    summary = reproduce(str(out), drive=str(path), k_sweep_rpm=2745.5, quick=True, progress=False)
+    md = (out / "report.md").read_text()
+    assert summary["k_sweep_rpm"] == 2745.5 and summary["drive"] == f"the drive file {path}"
+    assert "K = k2/k1 = 1-10 at 2745.5 rpm" in md and "given by the caller (k_sweep_rpm)" in md
+    assert "(no source is annotated)" in md and "| mesh.backlash | 9.36663e-05 |" in md
+    saved = np.load(out / "data" / "k_sweep.npz")
+    r = bifurcation(load_drive(path).system, "K", saved["values"], rpm=2745.5, transient=summary["settings"]["transient"],
+                    samples=summary["settings"]["samples"], start="up", method=summary["method"], lyapunov=True,
+                    lyapunov_periods=summary["settings"]["lyapunov_periods"])
+    np.testing.assert_array_equal(r.period, saved["period"])
+
+
+def test_presets_carry_their_k_speed_and_sources():
+    d, sources, label, preset = _resolve_drive("paper_k")
+    assert preset == "paper_k" and label == 'gearcore.presets.paper(preset="paper_k")'
+    assert sources["mesh.backlash"][1] == "ASSUMED" and sources["pinion.teeth"] == ("23", "GIVEN", "")
+    assert PRESET_K_SWEEP["paper"][0] == 1150.0 and 2680.0 <= PRESET_K_SWEEP["paper_k"][0] <= 2830.0
+    assert d.system.motor_power == 800000.0 and d.data["mesh"]["stiffness"] == "computed"
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"drive": 123}, "drive"), ({"drive": "no-such-drive.toml"}, "drive"), ({"drive": "paper_x"}, "drive"),
+    ({"k_sweep_rpm": 0.0}, "k_sweep_rpm"), ({"k_sweep_rpm": float("nan")}, "k_sweep_rpm"),
+    ({"k_sweep_rpm": "fast"}, "k_sweep_rpm"),
+])
+def test_bad_arguments_fail_before_any_work(tmp_path, kwargs, name):
+    out = tmp_path / "never"
+    with pytest.raises(ValueError, match=name):
+        reproduce(str(out), quick=True, progress=False, **kwargs)
+    assert not out.exists()
+
+
+def test_a_torsional_drive_is_refused(tmp_path):
+    text = presets.paper_file().read_text().replace("dof = 3", "dof = 1")
+    path = tmp_path / "torsional.toml"
+    path.write_text(text)
+    with pytest.raises(ValueError, match="drive: .*3-DOF"):
+        reproduce(str(tmp_path / "never"), drive=str(path), quick=True, progress=False)
+    assert not (tmp_path / "never").exists()

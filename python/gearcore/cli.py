@@ -22,14 +22,14 @@ def _matplotlib():
 
 
 def _load(config):
-    """A drive from a TOML path, or the preset named 'paper'."""
+    """A drive from a TOML path, or a preset's name ('paper', 'paper_k')."""
     from . import presets
     from .config import load_drive
 
-    if config == "paper":
-        return presets.paper_drive()
+    if config in presets.NAMES:
+        return presets.paper_drive(preset=config)
     if not os.path.exists(config):
-        raise ValueError(f"{config}: no such configuration file (or use 'paper' for the preset)")
+        raise ValueError(f"{config}: no such configuration file (or use 'paper' or 'paper_k' for a preset)")
     return load_drive(config)
 
 
@@ -251,13 +251,23 @@ def _continue(args):
 
 
 def _paper(args):
+    from . import presets
     from .paper import reproduce
 
     start = time.perf_counter()
-    summary = reproduce(args.out, quick=args.quick, threads=args.threads, method=args.method,
-                        progress=not args.no_progress)
-    print(f"gearcore paper: speed agreement {summary['speed']['agreement']:.2f}, K agreement "
-          f"{summary['K']['agreement']:.2f}; {len(summary['figures'])} figures; "
+    from ._validate import real
+
+    drive = args.drive
+    if drive not in presets.NAMES and not os.path.exists(drive):
+        raise ValueError(f"--drive {drive}: no such drive file (or use 'paper' or 'paper_k' for a preset)")
+    if args.k_rpm is not None:
+        real("--k-rpm", args.k_rpm, positive=True)
+    check_output_folder(args.out)
+    summary = reproduce(args.out, drive=drive, k_sweep_rpm=args.k_rpm, quick=args.quick, threads=args.threads,
+                        method=args.method, progress=not args.no_progress)
+    print(f"gearcore paper: speed agreement {summary['speed']['agreement']:.2f} (fresh starts "
+          f"{summary['speed']['fresh']['agreement']:.2f}), K agreement {summary['K']['agreement']:.2f} (fresh "
+          f"{summary['K']['fresh']['agreement']:.2f}) at {summary['k_sweep_rpm']:g} rpm; {len(summary['figures'])} figures; "
           f"{time.perf_counter() - start:.0f} s; report: {os.path.join(args.out, 'report.html')}")
     return 0
 
@@ -309,7 +319,7 @@ def _keys(args):
 def _preset(args):
     from . import presets
 
-    text = presets.paper_file().read_text()
+    text = presets.paper_file(args.name).read_text()
     if args.out:
         folder = os.path.dirname(os.path.abspath(args.out))
         if os.path.isdir(args.out):
@@ -356,7 +366,8 @@ def build_parser():
 
     parser = argparse.ArgumentParser(
         prog="gearcore", description="Nonlinear dynamics of geared drives. CONFIG is a drive file "
-        "(TOML, see `gearcore keys`) or 'paper' for the paper's preset.")
+        "(TOML, see `gearcore keys`) or a preset: 'paper' (the paper's drive, calibrated for its speed sweep) "
+        "or 'paper_k' (calibrated for its K sweep).")
     parser.add_argument("--version", action="version", version=f"gearcore {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     # Every subcommand's --help shows each option's default (and its choices where it has some).
@@ -411,6 +422,11 @@ def build_parser():
 
     p = sub.add_parser("paper", help="reproduce the paper's sections 3-4 as a report (Markdown + HTML)")
     p.add_argument("--out", default="out/paper", help="output folder")
+    p.add_argument("--drive", default="paper",
+                   help="the drive: a preset ('paper', or 'paper_k', which favours the K sweep) or a 3-DOF drive file")
+    p.add_argument("--k-rpm", type=float, default=None, dest="k_rpm",
+                   help="pinion speed of the K sweep (rpm); default: the preset's (paper 1150, paper_k 2745.5), "
+                        "1150 for a drive file")
     p.add_argument("--quick", action="store_true", help="coarse grids: the whole pipeline in under a minute")
     p.add_argument("--threads", type=int, default=None, help="OpenMP threads (None: all cores)")
     # The report's sweeps (6000-period transients) on the propagator: same classes as dop853,
@@ -434,7 +450,9 @@ def build_parser():
     p = sub.add_parser("keys", help="print every key a drive file may hold (Markdown table)")
     p.set_defaults(func=_keys)
 
-    p = sub.add_parser("preset", help="print (or write with --out) the paper's drive file, to edit")
+    p = sub.add_parser("preset", help="print (or write with --out) a preset's drive file, to edit")
+    p.add_argument("name", nargs="?", default="paper",
+                   help="the preset: paper (calibrated for the speed sweep) or paper_k (for the K sweep)")
     p.add_argument("--out", default=None, help="file to write")
     p.set_defaults(func=_preset)
     return parser

@@ -51,6 +51,15 @@ MULTIPLIER_K = (3.0, 4.7, 5.4, 5.9)               # Fig. 20
 # The paper does not say at which speed it swept K; 1150 rpm is where its own speed sweep has the
 # period-2 response its K sweep reports at the nominal K = 2 (an assumption, stated in the report).
 K_SWEEP_RPM = 1150.0
+_K_SWEEP_REASON = ("it is where its own speed sweep has the period-2 response that its K sweep reports at "
+                   "the nominal K = 2")
+# Each preset's K-sweep speed (rpm) and the reason for it: paper_k's was searched with its calibration.
+PRESET_K_SWEEP = {
+    "paper": (K_SWEEP_RPM, _K_SWEEP_REASON),
+    "paper_k": (2745.5, "the speed searched together with this preset's calibration, in the third of the "
+                        "paper's period-2 speed windows (2680-2830 rpm), where the mesh frequency is twice the "
+                        "second coupled mode at K = 2"),
+}
 # The two mesh-stiffness options of the preset, as the report names them.
 _STIFFNESS_NAME = {"paper_fit": "paper fit", "computed": "computed stiffness"}
 ADHESION_RPM = 1500.0                              # the rated speed (conclusion 1)
@@ -180,6 +189,14 @@ def _fmt(x):
     return "n/a" if not np.isfinite(x) else f"{x:.2f}"
 
 
+# Which sweep the regime tables score, said once in the report.
+_STARTS_TEXT = ("The sweeps of the figures and of the first regime tables are continuation up-sweeps: each "
+                "point starts from the final state of the one below it, as a drive run up to speed does, so "
+                "they follow one attractor (the primary one of the census below) until it is lost. The tables "
+                "marked 'fresh starts' sweep again with every point started from the static deflection at "
+                "rest; the goals of the calibration are stated for both.")
+
+
 def _regime_block(rep, title, unit, values, classes, intervals):
     rows, overall = regime_table(values, classes, intervals)
     rep.h(3, title)
@@ -220,6 +237,10 @@ class _Run:
     method: str
     progress: bool
     drive: object
+    k_rpm: float              # the K sweep's pinion speed (rpm)
+    k_reason: str             # why that speed
+    sources: object           # {"section.key": (value, source, note)} of the drive file, or None
+    drive_label: str          # how the report names the drive
     rep: _Report
     timings: dict
     summary: dict
@@ -253,7 +274,8 @@ def _figure(run, fig, name, caption, xlabel=None):
 def _intro(run):
     st = run.st
     run.rep.h(1, f"gearcore reproduction of sections 3-4 of \u201c{PAPER_TITLE}\u201d")
-    run.rep.p(f"gearcore {__version__}, integrator {run.method}, resolution "
+    run.rep.p(f"Drive: {run.drive_label}. "
+              f"gearcore {__version__}, integrator {run.method}, resolution "
               f"{'quick (coarse grids, for tests)' if run.quick else 'full (the paper grids)'}: speed step "
               f"{st.speed_step:g} rpm, K step {st.k_step:g}, transient {st.transient} mesh periods, "
               f"{st.samples} Poincare samples per point, Lyapunov exponent over {st.lyapunov_periods} periods.")
@@ -262,10 +284,15 @@ def _intro(run):
 def _drive_section(run):
     rep, system = run.rep, run.system
     rep.h(2, "The drive")
-    rep.p("Every parameter of gearcore.presets.paper() with its source: GIVEN by the paper, DERIVED "
-          "from given data, or ASSUMED where the paper is silent (reason given).")
-    rep.table(["parameter", "value", "source", "note"],
-              [(k, v[0], v[1], v[2]) for k, v in presets.paper_sources().items()])
+    if run.sources:
+        rep.p(f"Every parameter of {run.drive_label} with its source: GIVEN by the paper, DERIVED "
+              "from given data, or ASSUMED where the paper is silent (reason given).")
+        rep.table(["parameter", "value", "source", "note"], [(k, v[0], v[1], v[2]) for k, v in run.sources.items()])
+    else:
+        rep.p(f"The parameters of {run.drive_label} (no source is annotated):")
+        rep.table(["parameter", "value"], [(f"{sec}.{k}", f"{v:.6g}" if isinstance(v, float) else str(v))
+                                           for sec, table in run.drive.data.items() if isinstance(table, dict)
+                                           for k, v in table.items() if v is not None and not isinstance(v, dict)])
     rep.table(["derived quantity", "value"], [
         ("pinion mass m1 (kg)", f"{system.m1:.2f}"), ("gear mass m2 (kg)", f"{system.m2:.1f}"),
         ("pinion inertia I1 (kg m^2)", f"{system.I1:.4f}"), ("gear inertia I2 (kg m^2)", f"{system.I2:.2f}"),
@@ -289,12 +316,13 @@ def _mesh_stiffness_section(run):
     rep.fig(plot_mesh_stiffness(ms), "fig05_mesh_stiffness.png",
             "Fig. 5: mesh stiffness by the potential energy method at the rated load, beside the paper's "
             "eq. (24) fit read in the normalised phase (gearcore errata item 11).")
-    fit = presets.paper_drive("paper_fit").system.mesh_stiffness
+    fit = _with_stiffness(run, "paper_fit").system.mesh_stiffness
+    face = drive.pair.pinion.face_width
     rep.p(f"Computed: mean {ms.mean:.4g} N/m, max {ms.max:.4g}, min {ms.min:.4g} at {drive.pair.nominal_load:.4g} N; "
           f"the paper's fit: mean {fit.mean:.4g}, max {fit.max:.4g}, min {fit.min:.4g} N/m. The computed "
           f"stiffness is {ms.mean / fit.mean:.2f} times the fit: every term of the energy method scales with "
-          "E times the face width, so the fit corresponds to about half the 140 mm face width (see "
-          "docs/mesh_stiffness.md, which also compares with ISO 6336). Both options run below.")
+          f"E times the face width, so the fit corresponds to {fit.mean / ms.mean:.2f} of the {face * 1e3:g} mm "
+          "face width (see docs/mesh_stiffness.md, which also compares with ISO 6336). Both options run below.")
     np.savez(os.path.join(run.out, "data", "mesh_stiffness.npz"), phase=ms.phase, stiffness=ms.stiffness,
              fit=fit(ms.phase))
 
@@ -305,9 +333,11 @@ def _speed_sweep(run):
 
     rep = run.rep
     speeds = np.arange(500.0, 3000.0 + 1e-9, run.st.speed_step)
-    sp = run.sweep("speed sweep", run.system, "rpm", speeds,
-                   f"speed sweep ({_STIFFNESS_NAME[run.drive.data['mesh']['stiffness']]})", floquet=True)
+    name = _STIFFNESS_NAME[run.drive.data['mesh']['stiffness']]
+    sp = run.sweep("speed sweep", run.system, "rpm", speeds, f"speed sweep ({name})", floquet=True, start="up")
     _save(run.out, "speed_sweep", sp)
+    spf = run.sweep("speed sweep, fresh starts", run.system, "rpm", speeds, f"speed sweep ({name}), fresh starts")
+    _save(run.out, "speed_sweep_fresh", spf)
     rep.h(2, "Pinion speed 500-3000 rpm (Figs. 6, 7, 17)")
     _figure(run, branches.overlay(run, sp), "fig06_bifurcation_speed.png",
             "Fig. 6: bifurcation diagram, w3 at mesh phase 0 over the pinion speed." + branches.caption(run, "rpm"),
@@ -319,15 +349,19 @@ def _speed_sweep(run):
             "Fig. 17: largest Floquet multiplier modulus of the period-1 orbit (continued, stable or not).",
             "pinion speed (rpm)")
     classes = classes_of(sp)
+    rep.p(_STARTS_TEXT)
     speed_rows, speed_agree = _regime_block(rep, "Regime table: speed (section 4.1)", "rpm", speeds, classes, PAPER_SPEED)
+    fresh_rows, fresh_agree = _regime_block(rep, "Regime table: speed (section 4.1), fresh starts", "rpm", speeds,
+                                            classes_of(spf), PAPER_SPEED)
     fl_rows, fl_agree = _regime_block(rep, "Regime table: Floquet stability over speed (section 4.3.2)", "rpm",
                                       speeds, floquet_classes(sp), PAPER_FLOQUET_SPEED)
     p1 = regime_table(speeds, np.full(speeds.size, "P1"), PAPER_SPEED)[1]
     rep.p(f"For scale: answering period-1 everywhere would agree on {_fmt(p1)} of the speed grid. "
           f"Points that failed or diverged: {int((sp.status != 'ok').sum())} (never counted as chaos). "
           f"{sp.floquet_summary()}.")
-    run.summary["speed"] = {"agreement": speed_agree, "rows": speed_rows, "floquet_agreement": fl_agree,
-                            "floquet_rows": fl_rows, "all_period1_agreement": p1}
+    run.summary["speed"] = {"agreement": speed_agree, "rows": speed_rows, "per_class": per_class(speed_rows),
+                            "fresh": {"agreement": fresh_agree, "rows": fresh_rows, "per_class": per_class(fresh_rows)},
+                            "floquet_agreement": fl_agree, "floquet_rows": fl_rows, "all_period1_agreement": p1}
     return speeds, classes
 
 
@@ -340,8 +374,8 @@ def _computed_speed_sweep(run, speeds):
     # (the preset's waveform): smooth pieces keep the explicit integrator's steps long.
     other = "paper_fit" if run.drive.data["mesh"]["stiffness"] == "computed" else "computed"
     name = _STIFFNESS_NAME[other]
-    spc = run.sweep(f"speed sweep, {name}", presets.paper_drive(other).system, "rpm", speeds,
-                    f"speed sweep ({name})")
+    spc = run.sweep(f"speed sweep, {name}", _with_stiffness(run, other).system, "rpm", speeds,
+                    f"speed sweep ({name})", start="up")
     _save(run.out, f"speed_sweep_{other}", spc)
     _figure(run, plot_bifurcation(spc), f"fig06b_bifurcation_speed_{other}.png",
             {"computed": "Fig. 6 with the computed mesh stiffness (potential energy method, as Chebyshev "
@@ -352,6 +386,19 @@ def _computed_speed_sweep(run, speeds):
     c_rows, c_agree = _regime_block(run.rep, f"Regime table: speed, {title}", "rpm", speeds,
                                     classes_of(spc), PAPER_SPEED)
     run.summary[f"speed_{other}"] = {"agreement": c_agree, "rows": c_rows}
+
+
+def _with_stiffness(run, option):
+    """The report's drive with the mesh stiffness option ``option`` ("computed" or "paper_fit")."""
+    from .config import drive_from_dict
+
+    if run.drive.data["mesh"]["stiffness"] == option:
+        return run.drive
+    # The validated data carry the defaults, None for what is not given: drop those to rebuild.
+    data = {sec: {k: x for k, x in v.items() if x is not None} if isinstance(v, dict) else v
+            for sec, v in run.drive.data.items() if v is not None}
+    data["mesh"]["stiffness"] = option
+    return drive_from_dict(data)
 
 
 def _response(run, model):
@@ -408,22 +455,27 @@ def _k_sweep(run):
 
     rep = run.rep
     Ks = np.round(np.arange(1.0, 10.0 + 1e-9, run.st.k_step), 10)
-    ks = run.sweep("K sweep", run.system, "K", Ks, "K sweep", rpm=K_SWEEP_RPM, floquet=True)
+    ks = run.sweep("K sweep", run.system, "K", Ks, "K sweep", rpm=run.k_rpm, floquet=True, start="up")
     _save(run.out, "k_sweep", ks)
-    rep.h(2, f"Support stiffness ratio K = k2/k1 = 1-10 at {K_SWEEP_RPM:g} rpm (Figs. 11, 12, 19)")
-    rep.p(f"The paper does not say at which speed it swept K; {K_SWEEP_RPM:g} rpm is assumed: it is where its "
-          "own speed sweep has the period-2 response that its K sweep reports at the nominal K = 2. k1 is kept at "
-          "4.5e9 N/m and k2 = K k1.")
-    _figure(run, branches.overlay(run, ks, rpm=K_SWEEP_RPM), "fig11_bifurcation_K.png",
+    ksf = run.sweep("K sweep, fresh starts", run.system, "K", Ks, "K sweep, fresh starts", rpm=run.k_rpm)
+    _save(run.out, "k_sweep_fresh", ksf)
+    rep.h(2, f"Support stiffness ratio K = k2/k1 = 1-10 at {run.k_rpm:g} rpm (Figs. 11, 12, 19)")
+    rep.p(f"The paper does not say at which speed it swept K; {run.k_rpm:g} rpm is assumed: {run.k_reason}. "
+          f"k1 is kept at {run.system.k1 / 1e9:g}e9 N/m and k2 = K k1.")
+    _figure(run, branches.overlay(run, ks, rpm=run.k_rpm), "fig11_bifurcation_K.png",
             "Fig. 11: bifurcation diagram over K." + branches.caption(run, "K"), "support stiffness ratio K = k2/k1")
     for plot, name, cap in ((plot_lyapunov, "fig12_lyapunov_K.png", "Fig. 12: largest Lyapunov exponent over K."),
                             (plot_floquet_max, "fig19_floquet_K.png", "Fig. 19: largest Floquet multiplier over K.")):
         _figure(run, plot(ks), name, cap, "support stiffness ratio K = k2/k1")
     rep.p(f"Points that failed or diverged: {int((ks.status != 'ok').sum())}. {ks.floquet_summary()}.")
     k_rows, k_agree = _regime_block(rep, "Regime table: K (section 4.2)", "K", Ks, classes_of(ks), PAPER_K)
+    kfr_rows, kfr_agree = _regime_block(rep, "Regime table: K (section 4.2), fresh starts", "K", Ks, classes_of(ksf),
+                                        PAPER_K)
     kf_rows, kf_agree = _regime_block(rep, "Regime table: Floquet stability over K (section 4.3.3)", "K", Ks,
                                       floquet_classes(ks), PAPER_FLOQUET_K)
-    run.summary["K"] = {"agreement": k_agree, "rows": k_rows, "floquet_agreement": kf_agree, "floquet_rows": kf_rows}
+    run.summary["K"] = {"agreement": k_agree, "rows": k_rows, "per_class": per_class(k_rows),
+                        "fresh": {"agreement": kfr_agree, "rows": kfr_rows, "per_class": per_class(kfr_rows)},
+                        "floquet_agreement": kf_agree, "floquet_rows": kf_rows}
 
 
 def _k_responses_and_multipliers(run):
@@ -435,11 +487,11 @@ def _k_responses_and_multipliers(run):
     system = run.system
     run.rep.h(2, "Responses at K = 2.5, 5.5, 7.5 (Figs. 13-15) and multipliers at four K (Fig. 20)")
     for i, K in enumerate(RESPONSE_K):
-        r = _response(run, system.with_support_ratio(K).model(K_SWEEP_RPM))
-        run.rep.fig(plot_response(r, title=f"K = {K:g} at {K_SWEEP_RPM:g} rpm"), f"fig{13 + i}_response_K{K:g}.png",
+        r = _response(run, system.with_support_ratio(K).model(run.k_rpm))
+        run.rep.fig(plot_response(r, title=f"K = {K:g} at {run.k_rpm:g} rpm"), f"fig{13 + i}_response_K{K:g}.png",
                     f"Fig. {13 + i}: response at K = {K:g}.")
     fig, axs = plt.subplots(1, 4, figsize=(15, 4), constrained_layout=True)
-    rows = _multipliers(run, [system.with_support_ratio(K).model(K_SWEEP_RPM) for K in MULTIPLIER_K],
+    rows = _multipliers(run, [system.with_support_ratio(K).model(run.k_rpm) for K in MULTIPLIER_K],
                         [f"{K:g}" for K in MULTIPLIER_K], [f"K = {K:g}" for K in MULTIPLIER_K], axs)
     run.rep.fig(fig, "fig20_multipliers_K.png", "Fig. 20: Floquet multipliers of the period-1 orbit at four K.")
     run.rep.table(["K", "largest modulus", "classification", "Newton converged"], rows)
@@ -526,18 +578,49 @@ def _write(run):
     run.summary["figures"] = [b[1] for b in run.rep.blocks if b[0] == "fig"]
 
 
-def reproduce(out, *, quick=False, threads=None, method="propagator", progress=True, settings=None):
+def _resolve_drive(drive):
+    """(Drive, sources or None, label, preset name or None) for reproduce's ``drive`` argument."""
+    from .config import Drive, load_drive
+
+    if isinstance(drive, Drive):
+        return drive, None, f"the drive {drive.name!r}", None
+    if isinstance(drive, str) and drive in presets.NAMES:
+        label = "gearcore.presets.paper()" if drive == "paper" else f'gearcore.presets.paper(preset="{drive}")'
+        return presets.paper_drive(preset=drive), presets.paper_sources(presets.paper_file(drive)), label, drive
+    if not isinstance(drive, (str, os.PathLike)):
+        raise ValueError(f"drive must be a preset name ({', '.join(presets.NAMES)}), a drive file's path or a "
+                         f"gearcore.config.Drive, got {type(drive).__name__}")
+    try:
+        d = load_drive(drive)
+    except ValueError as e:
+        raise ValueError(f"drive: {e}") from None
+    return d, presets.paper_sources(drive) or None, f"the drive file {os.fspath(drive)}", None
+
+
+def reproduce(out, *, drive="paper", k_sweep_rpm=None, quick=False, threads=None, method="propagator",
+              progress=True, settings=None):
     """Compute and draw every result of the paper's sections 3-4 and write the report to ``out``.
 
-    ``reproduce(out, *, quick=False, threads=None, method="propagator", progress=True, settings=None)
-    -> dict`` (the regime tables, agreements and step timings; also written to
-    ``out/summary.json``).
+    ``reproduce(out, *, drive="paper", k_sweep_rpm=None, quick=False, threads=None,
+    method="propagator", progress=True, settings=None) -> dict`` (the regime tables, agreements and
+    step timings; also written to ``out/summary.json``).
 
     Writes ``out/report.md``, ``out/report.html`` (self-contained), the figures ``out/fig*.png``
     and the arrays behind every figure and table in ``out/data/*.npz``. ``quick=True`` runs the
     whole pipeline on coarse grids (under a minute on two cores; for tests); the default
-    resolution is the paper's (10 rpm, dK = 0.05). The drive is :func:`gearcore.presets.paper`;
-    the speed sweep also runs with the preset's other stiffness option (computed or the paper's fit).
+    resolution is the paper's (10 rpm, dK = 0.05). The speed sweep also runs with the drive's other
+    stiffness option (computed or the paper's fit).
+
+    Parameters
+    ----------
+    drive : str, path or gearcore.config.Drive
+        A preset name ("paper", the default: :func:`gearcore.presets.paper`; "paper_k", the
+        calibration that favours the K sweep), a 3-DOF drive file (TOML; its GIVEN / DERIVED /
+        ASSUMED comments become the report's source column), or a Drive. The regime tables compare
+        it with the paper's classes all the same.
+    k_sweep_rpm : float, optional
+        Pinion speed of the K sweep (rpm). None: the preset's (:data:`PRESET_K_SWEEP`: 1150 rpm for
+        "paper", 2745.5 rpm for "paper_k"), or 1150 rpm for any other drive.
 
     Returns
     -------
@@ -554,13 +637,22 @@ def reproduce(out, *, quick=False, threads=None, method="propagator", progress=T
     """
     import matplotlib
 
+    from ._validate import real
+
+    d, sources, label, preset = _resolve_drive(drive)
+    if d.system.dof != 3:
+        raise ValueError(f"drive: the paper's analysis needs the 3-DOF model (supports k1, k2), got dof = {d.system.dof}")
+    if k_sweep_rpm is None:
+        k_rpm, k_reason = PRESET_K_SWEEP.get(preset, (K_SWEEP_RPM, _K_SWEEP_REASON))
+    else:
+        k_rpm, k_reason = real("k_sweep_rpm", k_sweep_rpm, positive=True), "given by the caller (k_sweep_rpm)"
     matplotlib.use("Agg")
     st = settings or (Settings.quick() if quick else Settings.full())
     os.makedirs(os.path.join(out, "data"), exist_ok=True)
     run = _Run(out=out, st=st, quick=bool(quick), threads=threads, method=method, progress=progress,
-               drive=presets.paper_drive(), rep=_Report(out), timings={},
-               summary={"version": __version__, "quick": bool(quick), "settings": dataclasses.asdict(st),
-                        "method": method})
+               drive=d, k_rpm=k_rpm, k_reason=k_reason, sources=sources, drive_label=label, rep=_Report(out),
+               timings={}, summary={"version": __version__, "quick": bool(quick), "settings": dataclasses.asdict(st),
+                                    "method": method, "drive": label, "k_sweep_rpm": k_rpm})
     _intro(run)
     _drive_section(run)
     run.timed("mesh stiffness", _mesh_stiffness_section, run)

@@ -102,7 +102,7 @@ def section(run):
     --------
     >>> census = section(run)  # doctest: +SKIP
     """
-    from .paper import (K_SWEEP_RPM, MULTIPLIER_SPEEDS, PAPER_K, PAPER_SPEED, RESPONSE_K,
+    from .paper import (MULTIPLIER_SPEEDS, PAPER_K, PAPER_SPEED, RESPONSE_K,
                         RESPONSE_SPEEDS, classes_of)
 
     t0 = time.perf_counter()
@@ -126,7 +126,7 @@ def section(run):
         system = run.system if param == "rpm" else run.system.with_support_ratio(value)
         # The sweep's final state joins the starts, so the primary attractor is in the census.
         initial = sweep.y_final[k] if np.all(np.isfinite(sweep.y_final[k])) else None
-        c = attractors(system, rpm=value if param == "rpm" else K_SWEEP_RPM, starts=starts,
+        c = attractors(system, rpm=value if param == "rpm" else run.k_rpm, starts=starts,
                        initial=initial, transient=transient, samples=st.samples,
                        lyapunov_periods=st.lyapunov_periods, method=run.method, threads=run.threads)
         primary, want = str(classes[param][k]), paper_class(intervals, value)
@@ -153,7 +153,7 @@ def section(run):
           "periodic, exponent not above the chaos threshold; a QP set with a clearly negative exponent is most "
           "likely a start still settling, not an attractor of its own; 'unstable': a start that stayed on an "
           "unstable orbit). The primary class is "
-          "the continuation sweep's at the nearest grid point, the one the regime tables score. The last column "
+          "the continuation up-sweep's at the nearest grid point, the one the first regime tables score. The last column "
           "says whether the paper's class is among the coexisting attractors: it is NOT agreement, is never counted "
           "in the agreement figures, and an attractor reached from few random starts may be one that a drive run "
           "up to speed never shows.")

@@ -1,34 +1,49 @@
 # Ready-made drives: the paper's locomotive gear, as a GearSystem and as a drive file, with the
-# source of every parameter.
-"""Presets: ``gearcore.presets.paper()``."""
+# source of every parameter; two calibrations of what the paper leaves out ("paper" meets the speed
+# sweep's goals, "paper_k" favours the K sweep).
+"""Presets: ``gearcore.presets.paper()`` and ``gearcore.presets.paper(preset="paper_k")``."""
 
 import pathlib
 import re
 
-__all__ = ["paper", "paper_drive", "paper_file", "paper_sources"]
+__all__ = ["NAMES", "paper", "paper_drive", "paper_file", "paper_sources"]
 
 _HERE = pathlib.Path(__file__).resolve().parent
+# The presets by name: the paper's drive with the calibration that meets the speed sweep's goals
+# (the default), and set C of docs/paper.md, which meets the K sweep's and reproduces period 2.
+NAMES = {"paper": "paper.toml", "paper_k": "paper_k.toml"}
 
 
-def paper_file():
-    """Path of the paper's drive file (TOML, every value annotated with its source).
+def paper_file(preset="paper"):
+    """Path of a preset's drive file (TOML, every value annotated with its source).
+
+    ``preset``: "paper" (the default) or "paper_k" (see :data:`NAMES`).
 
     Returns
     -------
     pathlib.Path
-        ``paper.toml`` in the installed package.
+        ``paper.toml`` (or ``paper_k.toml``) in the installed package.
+
+    Raises
+    ------
+    ValueError
+        For a name not in :data:`NAMES`.
 
     Examples
     --------
     >>> import gearcore
     >>> gearcore.presets.paper_file().suffix
     '.toml'
+    >>> gearcore.presets.paper_file("paper_k").name
+    'paper_k.toml'
     """
-    return _HERE / "paper.toml"
+    if not isinstance(preset, str) or preset not in NAMES:
+        raise ValueError(f"preset must be one of {', '.join(map(repr, NAMES))}, got {preset!r}")
+    return _HERE / NAMES[preset]
 
 
-def paper_drive(stiffness=None, harmonics=None, waveform=None):
-    """The paper's drive as a :class:`gearcore.config.Drive`.
+def paper_drive(stiffness=None, harmonics=None, waveform=None, *, preset="paper"):
+    """The paper's drive as a :class:`gearcore.config.Drive` (``preset``: see :func:`paper_file`).
 
     ``stiffness``: None keeps the file's choice (now "computed"); "computed" uses the
     potential-energy mesh stiffness of the pair at the rated load; "paper_fit" the fit.
@@ -50,7 +65,7 @@ def paper_drive(stiffness=None, harmonics=None, waveform=None):
     """
     from ..config import drive_from_dict, tomllib
 
-    with open(paper_file(), "rb") as f:
+    with open(paper_file(preset), "rb") as f:
         data = tomllib.load(f)
     if stiffness is not None:
         data["mesh"]["stiffness"] = stiffness
@@ -63,13 +78,13 @@ def paper_drive(stiffness=None, harmonics=None, waveform=None):
     return drive_from_dict(data)
 
 
-def paper(stiffness=None, harmonics=None, waveform=None):
+def paper(stiffness=None, harmonics=None, waveform=None, *, preset="paper"):
     """The paper's locomotive gear as a :class:`gearcore.GearSystem` (see :func:`paper_drive`).
 
     Returns
     -------
     gearcore.GearSystem
-        ``paper_drive(stiffness, harmonics, waveform).system``.
+        ``paper_drive(stiffness, harmonics, waveform, preset=preset).system``.
 
     Examples
     --------
@@ -77,11 +92,13 @@ def paper(stiffness=None, harmonics=None, waveform=None):
     >>> gearcore.presets.paper().Z1
     23
     """
-    return paper_drive(stiffness, harmonics, waveform).system
+    return paper_drive(stiffness, harmonics, waveform, preset=preset).system
 
 
-def paper_sources():
-    """{"section.key": (value, "GIVEN"|"DERIVED"|"ASSUMED", note)} read from the annotated file.
+def paper_sources(path=None):
+    """{"section.key": (value, "GIVEN"|"DERIVED"|"ASSUMED", note)} read from an annotated drive file.
+
+    ``path``: the file (None: the "paper" preset's); keys without such a comment are left out.
 
     Returns
     -------
@@ -96,7 +113,7 @@ def paper_sources():
     """
     out = {}
     section = None
-    for line in paper_file().read_text().splitlines():
+    for line in pathlib.Path(path if path is not None else paper_file()).read_text().splitlines():
         m = re.match(r"\[(\w+)\]", line.strip())
         if m:
             section = m.group(1)
