@@ -103,7 +103,10 @@ def test_report_on_a_drive_file_with_its_own_k_speed(tmp_path):
 def test_presets_carry_their_k_speed_and_sources():
     d, sources, label, preset = _resolve_drive("paper_k")
     assert preset == "paper_k" and label == 'gearcore.presets.paper(preset="paper_k")'
-    assert sources["mesh.backlash"][1] == "ASSUMED" and sources["pinion.teeth"] == ("23", "GIVEN", "")
+    rows = {r[0]: r[1:] for r in sources}
+    assert rows["mesh.backlash"][1] == "ASSUMED" and rows["pinion.teeth"] == ("23", "GIVEN", "")
+    # Every key the file sets is listed, marked or not.
+    assert rows["mesh.points"] == ("720", "-", "") and rows["drive.dof"] == ("3", "-", "")
     assert PRESET_K_SWEEP["paper"][0] == 1150.0 and 2680.0 <= PRESET_K_SWEEP["paper_k"][0] <= 2830.0
     assert d.system.motor_power == 800000.0 and d.data["mesh"]["stiffness"] == "computed"
 

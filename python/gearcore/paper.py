@@ -239,7 +239,7 @@ class _Run:
     drive: object
     k_rpm: float              # the K sweep's pinion speed (rpm)
     k_reason: str             # why that speed
-    sources: object           # {"section.key": (value, source, note)} of the drive file, or None
+    sources: object           # [(parameter, value, source, note)] of the drive file, or None
     drive_label: str          # how the report names the drive
     rep: _Report
     timings: dict
@@ -285,9 +285,9 @@ def _drive_section(run):
     rep, system = run.rep, run.system
     rep.h(2, "The drive")
     if run.sources:
-        rep.p(f"Every parameter of {run.drive_label} with its source: GIVEN by the paper, DERIVED "
-              "from given data, or ASSUMED where the paper is silent (reason given).")
-        rep.table(["parameter", "value", "source", "note"], [(k, v[0], v[1], v[2]) for k, v in run.sources.items()])
+        rep.p(f"Every parameter of {run.drive_label}, with its source where the file marks one: GIVEN by the "
+              "paper, DERIVED from given data, or ASSUMED where the paper is silent (reason given).")
+        rep.table(["parameter", "value", "source", "note"], run.sources)
     else:
         rep.p(f"The parameters of {run.drive_label} (no source is annotated):")
         rep.table(["parameter", "value"], [(f"{sec}.{k}", f"{v:.6g}" if isinstance(v, float) else str(v))
@@ -578,15 +578,34 @@ def _write(run):
     run.summary["figures"] = [b[1] for b in run.rep.blocks if b[0] == "fig"]
 
 
+def _file_rows(path):
+    """[(parameter, value, source, note)] of every key a drive file sets, the source and note from
+    its GIVEN / DERIVED / ASSUMED comments ("-" where it has none); None if it has no such comment."""
+    from .config import tomllib
+
+    marked = presets.paper_sources(path)
+    if not marked:
+        return None
+    with open(path, "rb") as f:
+        data = tomllib.load(f)
+    rows = []
+    for sec, table in data.items():
+        for k, v in (table.items() if isinstance(table, dict) else []):
+            key = f"{sec}.{k}"
+            value, source, note = marked.get(key, (repr(v) if isinstance(v, float) else str(v), "-", ""))
+            rows.append((key, value, source, note))
+    return rows
+
+
 def _resolve_drive(drive):
-    """(Drive, sources or None, label, preset name or None) for reproduce's ``drive`` argument."""
+    """(Drive, source rows or None, label, preset name or None) for reproduce's ``drive`` argument."""
     from .config import Drive, load_drive
 
     if isinstance(drive, Drive):
         return drive, None, f"the drive {drive.name!r}", None
     if isinstance(drive, str) and drive in presets.NAMES:
         label = "gearcore.presets.paper()" if drive == "paper" else f'gearcore.presets.paper(preset="{drive}")'
-        return presets.paper_drive(preset=drive), presets.paper_sources(presets.paper_file(drive)), label, drive
+        return presets.paper_drive(preset=drive), _file_rows(presets.paper_file(drive)), label, drive
     if not isinstance(drive, (str, os.PathLike)):
         raise ValueError(f"drive must be a preset name ({', '.join(presets.NAMES)}), a drive file's path or a "
                          f"gearcore.config.Drive, got {type(drive).__name__}")
@@ -594,7 +613,7 @@ def _resolve_drive(drive):
         d = load_drive(drive)
     except ValueError as e:
         raise ValueError(f"drive: {e}") from None
-    return d, presets.paper_sources(drive) or None, f"the drive file {os.fspath(drive)}", None
+    return d, _file_rows(drive), f"the drive file {os.fspath(drive)}", None
 
 
 def reproduce(out, *, drive="paper", k_sweep_rpm=None, quick=False, threads=None, method="propagator",
