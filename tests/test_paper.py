@@ -130,3 +130,10 @@ def test_a_torsional_drive_is_refused(tmp_path):
     with pytest.raises(ValueError, match="drive: .*3-DOF"):
         reproduce(str(tmp_path / "never"), drive=str(path), quick=True, progress=False)
     assert not (tmp_path / "never").exists()
+
+
+def test_an_output_folder_that_cannot_be_made_is_named(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(ValueError, match="out .*cannot create the report folder"):
+        reproduce(str(blocker / "report"), quick=True, progress=False)

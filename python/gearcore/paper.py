@@ -667,7 +667,10 @@ def reproduce(out, *, drive="paper", k_sweep_rpm=None, quick=False, threads=None
         k_rpm, k_reason = real("k_sweep_rpm", k_sweep_rpm, positive=True), "given by the caller (k_sweep_rpm)"
     matplotlib.use("Agg")
     st = settings or (Settings.quick() if quick else Settings.full())
-    os.makedirs(os.path.join(out, "data"), exist_ok=True)
+    try:
+        os.makedirs(os.path.join(out, "data"), exist_ok=True)
+    except OSError as e:
+        raise ValueError(f"out {out}: cannot create the report folder: {e.strerror}") from None
     run = _Run(out=out, st=st, quick=bool(quick), threads=threads, method=method, progress=progress,
                drive=d, k_rpm=k_rpm, k_reason=k_reason, sources=sources, drive_label=label, rep=_Report(out),
                timings={}, summary={"version": __version__, "quick": bool(quick), "settings": dataclasses.asdict(st),
