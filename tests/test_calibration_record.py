@@ -193,3 +193,19 @@ def test_paper_k_preset_is_set_c(cal, record):
             assert b == a, f.name
     assert got.mesh_stiffness.mean == pytest.approx(want.mesh_stiffness.mean, rel=1e-12)
     assert PRESET_K_SWEEP["paper_k"][0] == pytest.approx(entry["k_rpm"], abs=0.01)
+
+
+def test_set_d_comes_within_two_grid_points_of_all_four_goals(cal, record):
+    # docs/paper.md, set D (the first-window full-grid stages): speed 0.614 / 0.610, K 0.679 / 0.582
+    # at 1107 rpm, score -0.006; no chaos over K.
+    stages = [x for x in record if x["phase"] == "de-local-fresh-windows-full" and 1080.0 <= x["k_rpm"] <= 1160.0]
+    assert len(stages) == 729 + 282
+    entry = max(stages, key=lambda x: x["fresh_score"])
+    assert -0.01 < entry["fresh_score"] < 0.0 and abs(entry["k_rpm"] - 1107.0) < 0.5
+    for start, sfx in (("up", ""), ("fresh", "_fresh")):
+        speed, k = _rescore(cal, {**entry, "start": start})
+        assert speed == pytest.approx(entry["agreement" + sfx], abs=TOL)
+        assert k == pytest.approx(entry["k_agreement" + sfx], abs=TOL)
+    assert entry["agreement"] < 0.62 <= entry["k_agreement"]
+    assert entry["agreement_fresh"] >= 0.58 and entry["k_agreement_fresh"] >= 0.58
+    assert max(x["agreement"] for x in stages) < 0.62 and max(x["k_per_class"]["chaos"] for x in stages) == 0.0
