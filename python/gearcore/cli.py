@@ -21,15 +21,23 @@ def _matplotlib():
     return plt
 
 
+def _drive_name(config, option=""):
+    """``config`` unchanged if it is a preset's name or an existing path; ValueError otherwise."""
+    from . import presets
+
+    if config not in presets.NAMES and not os.path.exists(config):
+        raise ValueError(f"{option}{config}: no such drive file (or use "
+                         f"{' or '.join(map(repr, presets.NAMES))} for a preset)")
+    return config
+
+
 def _load(config):
     """A drive from a TOML path, or a preset's name ('paper', 'paper_k')."""
     from . import presets
     from .config import load_drive
 
-    if config in presets.NAMES:
+    if _drive_name(config) in presets.NAMES:
         return presets.paper_drive(preset=config)
-    if not os.path.exists(config):
-        raise ValueError(f"{config}: no such configuration file (or use 'paper' or 'paper_k' for a preset)")
     return load_drive(config)
 
 
@@ -251,15 +259,11 @@ def _continue(args):
 
 
 def _paper(args):
-    from . import presets
+    from ._validate import real
     from .paper import reproduce
 
     start = time.perf_counter()
-    from ._validate import real
-
-    drive = args.drive
-    if drive not in presets.NAMES and not os.path.exists(drive):
-        raise ValueError(f"--drive {drive}: no such drive file (or use 'paper' or 'paper_k' for a preset)")
+    drive = _drive_name(args.drive, "--drive ")
     if args.k_rpm is not None:
         real("--k-rpm", args.k_rpm, positive=True)
     check_output_folder(args.out)
