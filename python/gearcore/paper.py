@@ -290,9 +290,8 @@ def _drive_section(run):
         rep.table(["parameter", "value", "source", "note"], run.sources)
     else:
         rep.p(f"The parameters of {run.drive_label} (no source is annotated):")
-        rep.table(["parameter", "value"], [(f"{sec}.{k}", f"{v:.6g}" if isinstance(v, float) else str(v))
-                                           for sec, table in run.drive.data.items() if isinstance(table, dict)
-                                           for k, v in table.items() if v is not None and not isinstance(v, dict)])
+        rep.table(["parameter", "value"], [(key, f"{v:.6g}" if isinstance(v, float) else str(v))
+                                           for key, v in _flat(run.drive.data)])
     rep.table(["derived quantity", "value"], [
         ("pinion mass m1 (kg)", f"{system.m1:.2f}"), ("gear mass m2 (kg)", f"{system.m2:.1f}"),
         ("pinion inertia I1 (kg m^2)", f"{system.I1:.4f}"), ("gear inertia I2 (kg m^2)", f"{system.I2:.2f}"),
@@ -327,6 +326,30 @@ def _mesh_stiffness_section(run):
              fit=fit(ms.phase))
 
 
+def _sweep_pair(run, what, name, param, values, label, **kw):
+    """The report's two sweeps of ``param``, saved as ``name`` and ``name``_fresh: the up-sweep (each
+    point starts from the final state of the one below, with the period-1 orbit's Floquet multipliers)
+    and fresh starts from the static deflection. Returns (up, fresh)."""
+    up = run.sweep(what, run.system, param, values, label, floquet=True, start="up", **kw)
+    _save(run.out, name, up)
+    fresh = run.sweep(f"{what}, fresh starts", run.system, param, values, f"{label}, fresh starts", **kw)
+    _save(run.out, f"{name}_fresh", fresh)
+    return up, fresh
+
+
+def _scored_pair(rep, title, unit, values, up, fresh, intervals, floquet_title, floquet_intervals):
+    """The regime tables of a _sweep_pair (up-sweep, fresh starts, the up-sweep's Floquet stability)
+    against the paper's ``intervals`` and ``floquet_intervals``; their summary entry."""
+    rows, agree = _regime_block(rep, f"Regime table: {title}", unit, values, classes_of(up), intervals)
+    f_rows, f_agree = _regime_block(rep, f"Regime table: {title}, fresh starts", unit, values, classes_of(fresh),
+                                    intervals)
+    fl_rows, fl_agree = _regime_block(rep, f"Regime table: {floquet_title}", unit, values, floquet_classes(up),
+                                      floquet_intervals)
+    return {"agreement": agree, "rows": rows, "per_class": per_class(rows),
+            "fresh": {"agreement": f_agree, "rows": f_rows, "per_class": per_class(f_rows)},
+            "floquet_agreement": fl_agree, "floquet_rows": fl_rows}
+
+
 def _speed_sweep(run):
     """Figs. 6, 7, 17 and the regime tables over speed; returns (speeds, classes)."""
     from .plotting import plot_floquet_max, plot_lyapunov
@@ -334,10 +357,7 @@ def _speed_sweep(run):
     rep = run.rep
     speeds = np.arange(500.0, 3000.0 + 1e-9, run.st.speed_step)
     name = _STIFFNESS_NAME[run.drive.data['mesh']['stiffness']]
-    sp = run.sweep("speed sweep", run.system, "rpm", speeds, f"speed sweep ({name})", floquet=True, start="up")
-    _save(run.out, "speed_sweep", sp)
-    spf = run.sweep("speed sweep, fresh starts", run.system, "rpm", speeds, f"speed sweep ({name}), fresh starts")
-    _save(run.out, "speed_sweep_fresh", spf)
+    sp, spf = _sweep_pair(run, "speed sweep", "speed_sweep", "rpm", speeds, f"speed sweep ({name})")
     rep.h(2, "Pinion speed 500-3000 rpm (Figs. 6, 7, 17)")
     _figure(run, branches.overlay(run, sp), "fig06_bifurcation_speed.png",
             "Fig. 6: bifurcation diagram, w3 at mesh phase 0 over the pinion speed." + branches.caption(run, "rpm"),
@@ -348,21 +368,15 @@ def _speed_sweep(run):
     _figure(run, plot_floquet_max(sp), "fig17_floquet_speed.png",
             "Fig. 17: largest Floquet multiplier modulus of the period-1 orbit (continued, stable or not).",
             "pinion speed (rpm)")
-    classes = classes_of(sp)
     rep.p(_STARTS_TEXT)
-    speed_rows, speed_agree = _regime_block(rep, "Regime table: speed (section 4.1)", "rpm", speeds, classes, PAPER_SPEED)
-    fresh_rows, fresh_agree = _regime_block(rep, "Regime table: speed (section 4.1), fresh starts", "rpm", speeds,
-                                            classes_of(spf), PAPER_SPEED)
-    fl_rows, fl_agree = _regime_block(rep, "Regime table: Floquet stability over speed (section 4.3.2)", "rpm",
-                                      speeds, floquet_classes(sp), PAPER_FLOQUET_SPEED)
+    summary = _scored_pair(rep, "speed (section 4.1)", "rpm", speeds, sp, spf, PAPER_SPEED,
+                           "Floquet stability over speed (section 4.3.2)", PAPER_FLOQUET_SPEED)
     p1 = regime_table(speeds, np.full(speeds.size, "P1"), PAPER_SPEED)[1]
     rep.p(f"For scale: answering period-1 everywhere would agree on {_fmt(p1)} of the speed grid. "
           f"Points that failed or diverged: {int((sp.status != 'ok').sum())} (never counted as chaos). "
           f"{sp.floquet_summary()}.")
-    run.summary["speed"] = {"agreement": speed_agree, "rows": speed_rows, "per_class": per_class(speed_rows),
-                            "fresh": {"agreement": fresh_agree, "rows": fresh_rows, "per_class": per_class(fresh_rows)},
-                            "floquet_agreement": fl_agree, "floquet_rows": fl_rows, "all_period1_agreement": p1}
-    return speeds, classes
+    run.summary["speed"] = {**summary, "all_period1_agreement": p1}
+    return speeds, classes_of(sp)
 
 
 def _computed_speed_sweep(run, speeds):
@@ -455,10 +469,7 @@ def _k_sweep(run):
 
     rep = run.rep
     Ks = np.round(np.arange(1.0, 10.0 + 1e-9, run.st.k_step), 10)
-    ks = run.sweep("K sweep", run.system, "K", Ks, "K sweep", rpm=run.k_rpm, floquet=True, start="up")
-    _save(run.out, "k_sweep", ks)
-    ksf = run.sweep("K sweep, fresh starts", run.system, "K", Ks, "K sweep, fresh starts", rpm=run.k_rpm)
-    _save(run.out, "k_sweep_fresh", ksf)
+    ks, ksf = _sweep_pair(run, "K sweep", "k_sweep", "K", Ks, "K sweep", rpm=run.k_rpm)
     rep.h(2, f"Support stiffness ratio K = k2/k1 = 1-10 at {run.k_rpm:g} rpm (Figs. 11, 12, 19)")
     rep.p(f"The paper does not say at which speed it swept K; {run.k_rpm:g} rpm is assumed: {run.k_reason}. "
           f"k1 is kept at {run.system.k1 / 1e9:g}e9 N/m and k2 = K k1.")
@@ -468,14 +479,8 @@ def _k_sweep(run):
                             (plot_floquet_max, "fig19_floquet_K.png", "Fig. 19: largest Floquet multiplier over K.")):
         _figure(run, plot(ks), name, cap, "support stiffness ratio K = k2/k1")
     rep.p(f"Points that failed or diverged: {int((ks.status != 'ok').sum())}. {ks.floquet_summary()}.")
-    k_rows, k_agree = _regime_block(rep, "Regime table: K (section 4.2)", "K", Ks, classes_of(ks), PAPER_K)
-    kfr_rows, kfr_agree = _regime_block(rep, "Regime table: K (section 4.2), fresh starts", "K", Ks, classes_of(ksf),
-                                        PAPER_K)
-    kf_rows, kf_agree = _regime_block(rep, "Regime table: Floquet stability over K (section 4.3.3)", "K", Ks,
-                                      floquet_classes(ks), PAPER_FLOQUET_K)
-    run.summary["K"] = {"agreement": k_agree, "rows": k_rows, "per_class": per_class(k_rows),
-                        "fresh": {"agreement": kfr_agree, "rows": kfr_rows, "per_class": per_class(kfr_rows)},
-                        "floquet_agreement": kf_agree, "floquet_rows": kf_rows}
+    run.summary["K"] = _scored_pair(rep, "K (section 4.2)", "K", Ks, ks, ksf, PAPER_K,
+                                    "Floquet stability over K (section 4.3.3)", PAPER_FLOQUET_K)
 
 
 def _k_responses_and_multipliers(run):
@@ -588,13 +593,13 @@ def _file_rows(path):
         return None
     with open(path, "rb") as f:
         data = tomllib.load(f)
-    rows = []
-    for sec, table in data.items():
-        for k, v in (table.items() if isinstance(table, dict) else []):
-            key = f"{sec}.{k}"
-            value, source, note = marked.get(key, (repr(v) if isinstance(v, float) else str(v), "-", ""))
-            rows.append((key, value, source, note))
-    return rows
+    return [(key, *marked.get(key, (repr(v) if isinstance(v, float) else str(v), "-", ""))) for key, v in _flat(data)]
+
+
+def _flat(data):
+    """(section.key, value) of a drive's section tables, leaving out what is unset (None) or a table."""
+    return [(f"{sec}.{k}", v) for sec, table in data.items() if isinstance(table, dict)
+            for k, v in table.items() if v is not None and not isinstance(v, dict)]
 
 
 def _resolve_drive(drive):
