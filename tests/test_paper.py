@@ -66,17 +66,21 @@ def test_regime_table_arithmetic():
     assert class_of(0, "ok", 0.01) == "chaos" and class_of(0, "ok", -1e-3) == "QP"
 
 
+def _rerun_k(system, saved, summary, start):
+    """The report's K sweep of ``system`` again, on the saved K values, with the report's settings."""
+    st = summary["settings"]
+    return bifurcation(system, "K", saved["values"], rpm=summary["k_sweep_rpm"], transient=st["transient"],
+                       samples=st["samples"], start=start, method=summary["method"], lyapunov=True,
+                       lyapunov_periods=st["lyapunov_periods"])
+
+
 def test_first_tables_score_the_continuation_up_sweep(quick_run):
     # The figures' sweeps and the first regime tables are up-sweeps (the primary attractor, as a
     # drive run up to speed meets it); the "fresh starts" tables start every point at rest.
     out, summary = quick_run
-    st = summary["settings"]
     for name, start in (("k_sweep", "up"), ("k_sweep_fresh", "fresh")):
         d = np.load(out / "data" / f"{name}.npz")
-        r = bifurcation(presets.paper(), "K", d["values"], rpm=summary["k_sweep_rpm"], transient=st["transient"],
-                        samples=st["samples"], start=start, method=summary["method"], lyapunov=True,
-                        lyapunov_periods=st["lyapunov_periods"])
-        np.testing.assert_array_equal(r.period, d["period"])
+        np.testing.assert_array_equal(_rerun_k(presets.paper(), d, summary, start).period, d["period"])
     up, fresh = (np.load(out / "data" / f"{n}.npz")["period"] for n in ("k_sweep", "k_sweep_fresh"))
     assert np.any(up != fresh)      # on this grid the two starts do differ, so the check above can fail
 
@@ -94,10 +98,7 @@ def test_report_on_a_drive_file_with_its_own_k_speed(tmp_path):
     assert "K = k2/k1 = 1-10 at 2745.5 rpm" in md and "given by the caller (k_sweep_rpm)" in md
     assert "(no source is annotated)" in md and "| mesh.backlash | 9.36663e-05 |" in md
     saved = np.load(out / "data" / "k_sweep.npz")
-    r = bifurcation(load_drive(path).system, "K", saved["values"], rpm=2745.5, transient=summary["settings"]["transient"],
-                    samples=summary["settings"]["samples"], start="up", method=summary["method"], lyapunov=True,
-                    lyapunov_periods=summary["settings"]["lyapunov_periods"])
-    np.testing.assert_array_equal(r.period, saved["period"])
+    np.testing.assert_array_equal(_rerun_k(load_drive(path).system, saved, summary, "up").period, saved["period"])
 
 
 def test_presets_carry_their_k_speed_and_sources():
