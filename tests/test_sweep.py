@@ -64,3 +64,24 @@ def test_integrator_options_object_equals_the_loose_keywords():
                       (dict(atol="x"), "atol")):
         with pytest.raises(ValueError, match=name):
             gearcore.IntegratorOptions(**bad)
+
+
+def test_floquet_follows_a_branch_back_down_where_the_forward_pass_loses_it():
+    # paper_k's up-sweep over 1700-1800 rpm: from 1750 rpm the forward continuation's guesses (the
+    # orbit below, the point's own state, its start) all stall, the period-1 branch having folded
+    # away below; the pass back down follows the unstable orbit from the point above. Each orbit
+    # found so must be a fixed point of the mesh-period map with the multipliers floquet() gives it.
+    system = gearcore.presets.paper(preset="paper_k")
+    speeds = np.arange(1700.0, 1800.0 + 1e-9, 10.0)
+    r = gearcore.bifurcation(system, "rpm", speeds, transient=6000, samples=64, start="up", floquet=True,
+                             progress=False)
+    back = np.array(["on the backward pass" in why for why in r.floquet_reason])
+    np.testing.assert_array_equal(speeds[back], [1750.0, 1760.0, 1770.0, 1780.0, 1790.0])
+    assert list(r.floquet_status) == ["ok"] * speeds.size
+    for rpm, why, orbit, lam in zip(speeds[back], r.floquet_reason[back], r.floquet_orbit[back], r.floquet_max[back]):
+        # The forward pass stalled far from the integrator's accuracy, so CVODE Adams was not run.
+        assert "line search failed" in why and "CVODE Adams not tried" in why
+        x, _ = gearcore.stroboscopic_map(system, orbit, rpm=rpm, method="propagator")
+        np.testing.assert_allclose(x, orbit, rtol=0, atol=1e-9)
+        f = gearcore.floquet(system, rpm=rpm, y0=orbit, method="propagator")
+        assert f.converged and lam == pytest.approx(f.max_modulus, rel=1e-8) and lam > 1.0

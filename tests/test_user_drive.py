@@ -153,12 +153,18 @@ def test_floquet_status_ok_loose_and_failed_never_a_silent_nan(drive_file):
     np.testing.assert_allclose(loose.floquet_max, ok.floquet_max, rtol=0, atol=1e-12)
     assert "achievable accuracy" in loose.floquet_reason[0]
     # One Newton iteration, an unreachable tolerance and a tight rtol: some point fails, and then
-    # its status and reason say so (after the CVODE Adams fallback), its value is NaN.
+    # its status and reason say so, its value is NaN. It stopped (residual ~1e-3) far above what the
+    # integrator can deliver (1e-11), so CVODE Adams, which would follow the same map, is not tried.
     bad = gearcore.bifurcation(system, "rpm", values, floquet_tol=1e-18, floquet_max_iter=1, rtol=1e-14, **kw)
     failed = bad.floquet_status == "failed"
     assert failed.any()
     assert np.all(np.isnan(bad.floquet_max[failed])) and np.all(np.isfinite(bad.floquet_max[~failed]))
-    assert all("CVODE Adams fallback" in why for why in bad.floquet_reason[failed])
+    assert all("CVODE Adams not tried" in why for why in bad.floquet_reason[failed])
+    # Three iterations at rtol 1e-10: at 3000 rpm the shooting stops at ~5e-6, within a thousandfold
+    # of the integrator's accuracy (1e-7), so CVODE Adams is tried, and it reaches the orbit.
+    retry = gearcore.bifurcation(system, "rpm", values, floquet_tol=1e-18, floquet_max_iter=3, rtol=1e-10, **kw)
+    assert retry.floquet_status[2] == "loose" and "(CVODE Adams fallback; " in retry.floquet_reason[2]
+    np.testing.assert_allclose(retry.floquet_max[2], ok.floquet_max[2], rtol=1e-6)
     assert gearcore.floquet(system, rpm=1200, tol=1e-18).status == "loose"
     assert gearcore.floquet(system, rpm=1200).status == "ok"
 

@@ -124,8 +124,12 @@ void stroboscopic_map(const Model& model, const double* x, int n, Flow& flow, st
 
 namespace {
 
+// `stalled`, when given, is set to whether the failure may be the integrator's: a shot it could not
+// integrate, or a best residual within a thousandfold of its achievable accuracy. Newton stopping far
+// above that (a failed line search, a singular matrix, max_iter spent) is a property of the map,
+// which another integrator follows to the same place, and leaves it false.
 FloquetResult newton_shooting(const Model& model, const std::vector<std::vector<double>>& guesses,
-                              const FloquetOptions& o, Flow& flow) {
+                              const FloquetOptions& o, Flow& flow, bool* stalled = nullptr) {
   const int n = model.dim();
   flow.set_model(model, n);
   flow.set_bound(o.integrator.bound);
@@ -134,6 +138,7 @@ FloquetResult newton_shooting(const Model& model, const std::vector<std::vector<
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   std::ostringstream why;
   std::exception_ptr solver_error;
+  bool integrator_limited = false;
   for (size_t g = 0; g < guesses.size() && !r.converged; ++g) {
     if (guesses[g].size() != static_cast<size_t>(n)) throw InvalidArgument("a Floquet guess must have dim() components");
     bool finite = true;
@@ -143,6 +148,7 @@ FloquetResult newton_shooting(const Model& model, const std::vector<std::vector<
     if (!cur.ok) {
       why << "guess " << g << ": " << cur.failure << "; ";
       if (cur.error) solver_error = cur.error;
+      integrator_limited = true;
       continue;
     }
     int it = 0;
@@ -173,6 +179,7 @@ FloquetResult newton_shooting(const Model& model, const std::vector<std::vector<
       bool accepted = false;
       for (int h = 0; h < 30; ++h, alpha *= 0.5) {
         Shot trial = shoot(model, cur.x + alpha * dx, o.n, flow);
+        if (!trial.ok) integrator_limited = true;
         if (trial.ok && trial.fnorm <= (1.0 - 1e-4 * alpha) * cur.fnorm) {
           cur = std::move(trial);
           accepted = true;
@@ -185,6 +192,8 @@ FloquetResult newton_shooting(const Model& model, const std::vector<std::vector<
       }
     }
   }
+  // A stall within a thousandfold of the integrator's accuracy may be that accuracy's doing.
+  if (stalled) *stalled = integrator_limited || best.residual <= 1e3 * floquet_achievable_tol(o);
   if (!best.ok) {
     if (solver_error) std::rethrow_exception(solver_error);
     r.message = "no guess could be integrated: " + why.str();
@@ -240,8 +249,9 @@ FloquetResult floquet_from(const Model& model, const std::vector<std::vector<dou
   const char* name = method_name(o.integrator.method);
   FloquetResult r;
   std::string first_error;
+  bool stalled = true;
   try {
-    r = newton_shooting(model, guesses, o, flow);
+    r = newton_shooting(model, guesses, o, flow, &stalled);
     if (accept_loose(r, o, name)) return r;
   } catch (const SolverError& e) {
     if (o.integrator.method == Method::adams) throw;
@@ -251,6 +261,15 @@ FloquetResult floquet_from(const Model& model, const std::vector<std::vector<dou
     r.status = "failed";
     return r;
   }
+  // Newton stopped far above the integrator's accuracy from every guess: CVODE Adams would follow
+  // the same map to the same stall (on the report's sweeps it reached the same residuals), at
+  // several times the cost.
+  if (!stalled) {
+    r.status = "failed";
+    r.message = std::string(name) + ": " + r.message +
+                "(CVODE Adams not tried: every guess stopped far above the integrator's accuracy)";
+    return r;
+  }
   // Fallback: CVODE Adams at the same tolerances, from the best iterate first.
   FloquetOptions oa = o;
   oa.integrator.method = Method::adams;
@@ -258,7 +277,8 @@ FloquetResult floquet_from(const Model& model, const std::vector<std::vector<dou
   bool finite = !r.orbit.empty();
   for (double v : r.orbit) finite = finite && std::isfinite(v);
   if (finite) g2.push_back(r.orbit);
-  g2.insert(g2.end(), guesses.begin(), guesses.end());
+  for (const auto& g : guesses)
+    if (g2.empty() || g != g2.front()) g2.push_back(g);
   const std::string before = first_error.empty() ? r.message : first_error;
   Flow adams(oa.integrator);
   FloquetResult ra = newton_shooting(model, g2, oa, adams);

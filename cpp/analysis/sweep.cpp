@@ -333,6 +333,25 @@ SweepResult sweep(const std::vector<const Model*>& models, const SweepOptions& o
       reporter.add();
       reporter.report();
     }
+    // Back down the sweep: where a branch folds away below a point, the orbit may still be followed
+    // from the point above it (an unstable branch that the forward pass could not reach).
+    std::vector<double> next;
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      SweepPoint& p = res.points[static_cast<size_t>(*it)];
+      if (!p.floquet.converged && !next.empty()) {
+        try {
+          FloquetResult back = floquet_from(*models[static_cast<size_t>(*it)], {next}, fo, flow);
+          if (back.converged) {
+            back.message += " on the backward pass, from the next point's orbit (the forward pass: " +
+                            p.floquet.message + ")";
+            p.floquet = std::move(back);
+          }
+        } catch (const SolverError&) {
+          // The forward pass's failure and its reason stand.
+        }
+      }
+      if (p.floquet.converged) next = p.floquet.orbit;
+    }
   }
   reporter.report(true);
   return res;

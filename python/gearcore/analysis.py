@@ -236,8 +236,9 @@ class FloquetResult(ResultMixin):
     status : str
         "ok" (residual <= tol), "loose" (Newton stalled above tol but within
         max(tol, 1e3 n rtol), what the integrator can deliver: the orbit is kept) or "failed"
-        (also after repeating the shooting with CVODE Adams when the method was another;
-        ``message`` says why). Never a silent NaN.
+        (also after repeating the shooting with CVODE Adams when the method was another, unless
+        Newton stalled far above the integrator's accuracy from every guess, which no integrator
+        changes; ``message`` says why). Never a silent NaN.
 
     Examples
     --------

@@ -222,8 +222,8 @@ class BifurcationResult(ResultMixin):
     floquet_converged : ndarray (npoints,) bool or None
     floquet_status : ndarray (npoints,) str or None
         "ok", "loose" (accepted within the integrator's achievable accuracy) or "failed" per
-        point, as :attr:`FloquetResult.status`; the C++ core falls back to CVODE Adams before
-        "failed".
+        point, as :attr:`FloquetResult.status` (with its CVODE Adams retry), after the pass back
+        down the sweep.
     floquet_reason : ndarray (npoints,) str or None
         The shooting's message per point: why it failed, or how it converged.
     floquet_orbit : ndarray (npoints, 2*dof) or None
@@ -448,7 +448,9 @@ def bifurcation(model_or_system, param, values, *, rpm=None, transient=300, samp
         from value to value (in the order of ``start``; ascending for "fresh"): the guesses are
         the previous point's orbit, then this point's final state, then its start state; Newton
         with ``floquet_tol``, ``floquet_max_iter``, ``imag_tol`` as in :func:`floquet`. The orbit
-        is followed where it is unstable too (the paper's Figs. 17 and 19).
+        is followed where it is unstable too (the paper's Figs. 17 and 19). A point where no guess
+        converges is tried once more on a pass back down the sweep, from the next point's orbit
+        (a branch that folds away below it); its ``floquet_reason`` then says so.
     rtol, atol, method, max_steps, max_step
         Integrator settings, as for :func:`gearcore.simulate`. Sweeps default to "propagator"
         (:data:`gearcore.options.SWEEP_METHOD`: precomputed transition matrices per contact
