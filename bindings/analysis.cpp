@@ -147,7 +147,11 @@ void register_analysis(py::module_& m) {
                    "lyapunov_error"_a = lyapunov_error, "threads"_a = r.threads);
         if (o.floquet) {
           py::list fl;
-          for (const SweepPoint& p : r.points) fl.append(floquet_dict(p.floquet, n));
+          for (const SweepPoint& p : r.points) {
+            py::dict f = floquet_dict(p.floquet, n);
+            f["seed"] = p.floquet_seed;
+            fl.append(f);
+          }
           d["floquet"] = fl;
         }
         return d;

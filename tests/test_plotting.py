@@ -1,5 +1,7 @@
 # Tests of gearcore.plotting: every figure function returns a figure whose axes are labelled and
 # whose artists hold the data they claim to show (failed and diverged sweep points never as data).
+import dataclasses
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -77,11 +79,27 @@ def test_floquet_max_curve_with_the_unit_line(sweep):
     fig = P.plot_floquet_max(sweep)
     ax = fig.axes[0]
     assert labelled(ax) and "multiplier" in ax.get_ylabel()
-    x, y = lines_data(ax)[0]
+    (lx, ly), (x, y) = lines_data(ax)[:2]
     good = np.isfinite(sweep.floquet_max)
-    np.testing.assert_array_equal(x, np.sort(sweep.values[good]))
-    np.testing.assert_array_equal(y, sweep.floquet_max[good][np.argsort(sweep.values[good])])
+    np.testing.assert_array_equal(x, sweep.values[good])
+    np.testing.assert_array_equal(y, sweep.floquet_max[good])
+    # The line joins each point to the one its orbit was continued from: here 0.04 -> 0.05, and
+    # 0.05 -> 0.06 across the failed point (the continuation passes the last orbit on).
+    np.testing.assert_array_equal(sweep.floquet_seed, [-1, 0, -1, 1])
+    segments = np.asarray(lx).reshape(-1, 3)[:, :2]
+    np.testing.assert_array_equal(segments, [[0.04, 0.05], [0.05, 0.06]])
+    np.testing.assert_array_equal(np.asarray(ly).reshape(-1, 3)[:, :2], sweep.floquet_max[[[0, 1], [1, 3]]])
     assert any(np.all(np.asarray(l.get_ydata()) == 1.0) for l in ax.lines)  # the unit line
+    plt.close("all")
+
+
+def test_floquet_max_leaves_a_gap_where_the_orbit_jumps_branch():
+    # Two neighbours whose orbits were found independently (seed -1) are not joined: the figure
+    # must not draw a jump between two branches as if the multiplier varied continuously.
+    r = A.bifurcation(MODEL, "c33", [0.04, 0.05, 0.06], transient=40, samples=8, max_period=4, floquet=True)
+    r = dataclasses.replace(r, floquet_seed=np.array([-1, -1, 1]))
+    lx = np.asarray(lines_data(P.plot_floquet_max(r).axes[0])[0][0])
+    np.testing.assert_array_equal(lx.reshape(-1, 3)[:, :2], [[0.05, 0.06]])
     plt.close("all")
 
 

@@ -78,6 +78,11 @@ def test_floquet_follows_a_branch_back_down_where_the_forward_pass_loses_it():
     back = np.array(["on the backward pass" in why for why in r.floquet_reason])
     np.testing.assert_array_equal(speeds[back], [1750.0, 1760.0, 1770.0, 1780.0, 1790.0])
     assert list(r.floquet_status) == ["ok"] * speeds.size
+    # Each recovered point is continued from the one above; 1740 rpm from the one below; the two
+    # branches are not linked (the figure leaves a gap there).
+    idx = np.flatnonzero(back)
+    np.testing.assert_array_equal(r.floquet_seed[idx], idx + 1)
+    assert r.floquet_seed[idx[0] - 1] == idx[0] - 2 and r.floquet_seed[idx[-1] + 1] == -1
     for rpm, why, orbit, lam in zip(speeds[back], r.floquet_reason[back], r.floquet_orbit[back], r.floquet_max[back]):
         # The forward pass stalled far from the integrator's accuracy, so CVODE Adams was not run.
         assert "line search failed" in why and "CVODE Adams not tried" in why

@@ -274,14 +274,22 @@ FloquetResult floquet_from(const Model& model, const std::vector<std::vector<dou
   FloquetOptions oa = o;
   oa.integrator.method = Method::adams;
   std::vector<std::vector<double>> g2;
+  std::vector<int> origin;  // the caller's index of each retried guess (-1: the best iterate)
   bool finite = !r.orbit.empty();
   for (double v : r.orbit) finite = finite && std::isfinite(v);
-  if (finite) g2.push_back(r.orbit);
-  for (const auto& g : guesses)
-    if (g2.empty() || g != g2.front()) g2.push_back(g);
+  if (finite) {
+    g2.push_back(r.orbit);
+    origin.push_back(-1);
+  }
+  for (size_t i = 0; i < guesses.size(); ++i)
+    if (g2.empty() || guesses[i] != g2.front()) {
+      g2.push_back(guesses[i]);
+      origin.push_back(static_cast<int>(i));
+    }
   const std::string before = first_error.empty() ? r.message : first_error;
   Flow adams(oa.integrator);
   FloquetResult ra = newton_shooting(model, g2, oa, adams);
+  if (ra.guess >= 0) ra.guess = origin[static_cast<size_t>(ra.guess)];
   if (accept_loose(ra, oa, "adams")) {
     ra.message += std::string(" (CVODE Adams fallback; ") + name + ": " + before + ")";
     return ra;

@@ -46,7 +46,8 @@ struct FloquetResult {
   bool converged = false;
   double residual = 0.0;      // |P^n(x) - x|_inf / max(1, |x|_inf) at the returned orbit
   int iterations = 0;         // Newton iterations, all guesses together
-  int guess = -1;             // index of the guess that converged (-1: none)
+  int guess = -1;             // index of the guess that converged (-1: none, or the CVODE Adams
+                              // retry converged from the first integrator's best iterate)
   std::string message;
   long impacts = 0;           // branch changes along the orbit (n periods)
   // "ok": converged to `tol`; "loose": the residual stalled above `tol` but within what the

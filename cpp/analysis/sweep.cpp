@@ -307,6 +307,7 @@ SweepResult sweep(const std::vector<const Model*>& models, const SweepOptions& o
     flow.set_interrupt(interrupt);
     const FloquetOptions fo = floquet_options_of(o);
     std::vector<double> prev;
+    long prev_i = -1;
     for (long i : order) {
       const Model& m = *models[static_cast<size_t>(i)];
       SweepPoint& p = res.points[static_cast<size_t>(i)];
@@ -329,13 +330,18 @@ SweepResult sweep(const std::vector<const Model*>& models, const SweepOptions& o
         p.floquet.max_modulus = kNaN;
         p.floquet.residual = std::numeric_limits<double>::infinity();
       }
-      if (p.floquet.converged) prev = p.floquet.orbit;
+      if (p.floquet.converged) {
+        if (p.floquet.guess == 0 && !prev.empty()) p.floquet_seed = prev_i;
+        prev = p.floquet.orbit;
+        prev_i = i;
+      }
       reporter.add();
       reporter.report();
     }
     // Back down the sweep: where a branch folds away below a point, the orbit may still be followed
     // from the point above it (an unstable branch that the forward pass could not reach).
     std::vector<double> next;
+    long next_i = -1;
     for (auto it = order.rbegin(); it != order.rend(); ++it) {
       SweepPoint& p = res.points[static_cast<size_t>(*it)];
       if (!p.floquet.converged && !next.empty()) {
@@ -345,12 +351,16 @@ SweepResult sweep(const std::vector<const Model*>& models, const SweepOptions& o
             back.message += " on the backward pass, from the next point's orbit (the forward pass: " +
                             p.floquet.message + ")";
             p.floquet = std::move(back);
+            p.floquet_seed = next_i;
           }
         } catch (const SolverError&) {
           // The forward pass's failure and its reason stand.
         }
       }
-      if (p.floquet.converged) next = p.floquet.orbit;
+      if (p.floquet.converged) {
+        next = p.floquet.orbit;
+        next_i = *it;
+      }
     }
   }
   reporter.report(true);

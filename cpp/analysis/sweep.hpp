@@ -59,6 +59,10 @@ struct SweepPoint {
   double lyapunov_error = 0.0;
   bool has_floquet = false;
   FloquetResult floquet;
+  // The point whose orbit was the guess that converged here (the one before it in the sweep's
+  // order, or after it on the pass back down): a continuation step joins the two. -1 when the
+  // orbit was found from this point's own state or start, on a branch that need not be theirs.
+  long floquet_seed = -1;
   std::string method;               // the backend that integrated the point (Flow::backend())
 };
 

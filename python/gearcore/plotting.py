@@ -287,15 +287,27 @@ def plot_lyapunov(result, ax=None, errorbars=True):
 def plot_floquet_max(result, ax=None):
     """Largest Floquet multiplier modulus of the continued period-n orbit over the swept parameter
     (the paper's Figs. 17 and 19), with the unit line: above it the orbit is unstable. Points
-    where Newton did not converge are left out; failed and diverged points are marked.
+    where Newton did not converge are left out; failed and diverged points are marked. A line
+    joins two points only where one's orbit was continued from the other's
+    (:attr:`BifurcationResult.floquet_seed`), so a jump onto another branch shows as a gap.
     """
     if result.floquet_max is None:
         raise ValueError("the sweep has no Floquet multipliers: run bifurcation(..., floquet=True)")
     fig, ax = _axes(ax, figsize=(7.0, 4.5))
-    good = np.isfinite(result.floquet_max)
-    order = np.argsort(result.values[good], kind="stable")
-    ax.plot(result.values[good][order], result.floquet_max[good][order], "-", marker=".", ms=3,
-            color="tab:blue", lw=1.0)
+    x, lam = np.asarray(result.values, dtype=float), result.floquet_max
+    good = np.isfinite(lam)
+    seed = result.floquet_seed
+    if seed is None:  # a result built without links: neighbours in parameter order
+        order = np.flatnonzero(good)[np.argsort(x[good], kind="stable")]
+        links = list(zip(order[:-1], order[1:]))
+    else:
+        links = [(int(s), i) for i, s in enumerate(seed) if s >= 0 and good[i] and good[s]]
+    lines = np.full((len(links), 3, 2), np.nan)
+    for k, (a, b) in enumerate(links):
+        lines[k, 0], lines[k, 1] = (x[a], lam[a]), (x[b], lam[b])
+    lines = lines.reshape(-1, 2)
+    ax.plot(lines[:, 0], lines[:, 1], "-", color="tab:blue", lw=1.0)
+    ax.plot(x[good], lam[good], ".", ms=3, color="tab:blue", ls="none")
     ax.axhline(1.0, color="tab:red", lw=0.8, ls="--", label="unit circle")
     return _label_sweep(fig, ax, result, r"largest multiplier modulus $\max_i |\lambda_i|$",
                         f"Largest Floquet multiplier of the period-{result.settings['floquet_n']} orbit")

@@ -228,6 +228,12 @@ class BifurcationResult(ResultMixin):
         The shooting's message per point: why it failed, or how it converged.
     floquet_orbit : ndarray (npoints, 2*dof) or None
         The orbit at phase 0; NaN where Newton did not converge.
+    floquet_seed : ndarray (npoints,) int or None
+        The index of the point whose orbit was the guess that converged at each point (the one
+        before it in the sweep's order, or after it on the pass back down): a continuation step
+        from one to the other. -1 where the orbit was found from the point's own final or start
+        state (it may lie on another branch than its neighbours') or not at all.
+        :func:`gearcore.plotting.plot_floquet_max` joins points only along these links.
     settings : dict
         Every argument used, with the gearcore and SUNDIALS versions.
     models : list of Model
@@ -270,6 +276,7 @@ class BifurcationResult(ResultMixin):
     floquet_status: np.ndarray = None
     floquet_reason: np.ndarray = None
     method: np.ndarray = None
+    floquet_seed: np.ndarray = None
 
     @property
     def ok(self):
@@ -531,7 +538,7 @@ def bifurcation(model_or_system, param, values, *, rpm=None, transient=300, samp
                        y0=None if y0 is None else y0.tolist(), start=start, **settings.as_dict())
     fq = r.get("floquet")
     npts = values.size
-    fmax = fmult = fbif = fconv = forbit = fstatus = freason = None
+    fmax = fmult = fbif = fconv = forbit = fstatus = freason = fseed = None
     if fq is not None:
         fstatus = np.array([f["status"] for f in fq], dtype=str)
         freason = np.array([f["message"] for f in fq], dtype=str)
@@ -543,6 +550,7 @@ def bifurcation(model_or_system, param, values, *, rpm=None, transient=300, samp
         fbif = np.where(fconv, [f["bifurcation"] for f in fq], "unknown")
         forbit = np.array([f["orbit"] for f in fq], dtype=float).reshape(npts, dim)
         forbit[~fconv] = np.nan
+        fseed = np.array([f["seed"] for f in fq], dtype=int)
     return BifurcationResult(
         param=param, values=values.copy(), poincare=r["poincare"],
         period=np.asarray(r["period"], dtype=int), regime=np.asarray(r["regime"], dtype=int),
@@ -553,5 +561,5 @@ def bifurcation(model_or_system, param, values, *, rpm=None, transient=300, samp
         lyapunov_error=r["lyapunov_error"] if settings.lyapunov else None,
         floquet_max=fmax, floquet_multipliers=fmult, floquet_bifurcation=fbif,
         floquet_converged=fconv, floquet_orbit=forbit, settings=record, models=models,
-        floquet_status=fstatus, floquet_reason=freason,
+        floquet_status=fstatus, floquet_reason=freason, floquet_seed=fseed,
         method=np.array(r["method"], dtype=str) if "method" in r else None)
