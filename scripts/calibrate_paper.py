@@ -26,6 +26,10 @@ r"""Usage:
   confirm: .venv/bin/python scripts/calibrate_paper.py confirm [--top N] [--robust] [--budget S]
   kscan:   .venv/bin/python scripts/calibrate_paper.py kscan --joint --source docs/data/calibration_paper_wide.json \
                --include-shipped [--rpms 1080:1160:10]   (the K sweep of speed-confirmed sets over K speeds)
+  pattern: .venv/bin/python scripts/calibrate_paper.py pattern --joint --fresh --around '{JSON set}' \
+               [--toward '{JSON set}'] --width 0.04 --min-width 0.005   (a compass search, full grids)
+  rescore: .venv/bin/python scripts/calibrate_paper.py rescore --joint --top 8 --robust --threads 2
+               (the full-grid sets ranked by the period rule from their recorded classes, the best swept again)
   joint:   the same modes with --joint [--k-step 0.1] [--k-rpm RPM] (search --step 50 --transient 1000;
            confirm --k-step 0.05 for the report's grid)
   fresh:   search/confirm --joint --fresh (both starts of both sweeps in the objective), e.g.
@@ -56,7 +60,7 @@ from gearcore import presets
 from gearcore.config import drive_from_dict, tomllib
 from gearcore.sweep import bifurcation
 
-from gearcore.classify import classes_of, per_class, regime_table
+from gearcore.classify import classes_of, per_class, period_class, regime_table
 from gearcore.paper import PAPER_K, PAPER_SPEED
 
 # name: (low, high, log-scaled?, reason). Factors multiply the solid-disc value of the gear body.
@@ -104,12 +108,21 @@ PRESET = {"gear.mass_factor": 0.481, "gear.inertia_factor": 0.605, "pinion.extra
           "pinion.extra_mass": 305.7, "gear.extra_mass": 285.7, "gear.extra_inertia": 61.6,
           "mesh.backlash": 8.31e-5, "mesh.te_amplitude": 3.55e-5, "mesh.stiffness": 0,
           "motor.power": 1.225e6, "motor.law": 0}
-# The shipped preset (python/gearcore/presets/paper.toml, 0.630 up / 0.637 fresh), unrounded power; with
-# --x0-shipped it is one member of the joint search's first population (at the report's 1150 rpm).
-SHIPPED = {"gear.mass_factor": 0.845, "gear.inertia_factor": 0.773, "pinion.extra_inertia": 7.443,
-           "pinion.extra_mass": 415.7, "gear.extra_mass": 803.8, "gear.extra_inertia": 89.69,
-           "mesh.backlash": 1.140e-4, "mesh.te_amplitude": 1.897e-5, "mesh.stiffness": 1,
-           "motor.power": 1.4e6, "motor.law": 1}
+# The preset shipped before set E (0.633 up / 0.637 fresh over speed, K 0.527 / 0.505 at 1150 rpm,
+# strict scoring), unrounded power; the record's kscan of it ran with --include-shipped while it was
+# shipped, and --x0-shipped puts it in the joint search's first population (at 1150 rpm).
+PREVIOUS = {"gear.mass_factor": 0.845, "gear.inertia_factor": 0.773, "pinion.extra_inertia": 7.443,
+            "pinion.extra_mass": 415.7, "gear.extra_mass": 803.8, "gear.extra_inertia": 89.69,
+            "mesh.backlash": 1.140e-4, "mesh.te_amplitude": 1.897e-5, "mesh.stiffness": 1,
+            "motor.power": 1.4e6, "motor.law": 1}
+# The shipped preset (python/gearcore/presets/paper.toml): set E of docs/paper.md, found by rescore
+# (the period rule) among the fourth window's full-grid sets; its K sweep at 2752.4 rpm.
+SHIPPED = {"gear.mass_factor": 0.7872276331705624, "gear.inertia_factor": 0.8148788748519049,
+           "pinion.extra_inertia": 14.21440464945418, "pinion.extra_mass": 489.06619038455045,
+           "gear.extra_mass": 73.75758890483941, "gear.extra_inertia": 182.911147894569,
+           "mesh.backlash": 9.023880034790049e-05, "mesh.te_amplitude": 1.3045769596792958e-05,
+           "mesh.stiffness": 1, "motor.power": 758689.5191962868, "motor.law": 0}
+SHIPPED_K_RPM = 2752.3639953188012
 NAMES = list(RANGES)
 # The widened search (motor power and load law added) records here; calibration_paper_de.json holds
 # the earlier 9-parameter search.
@@ -235,13 +248,19 @@ def te_ratio(system, rpm=1500.0):
     return system.te_amplitude / (system.mean_mesh_force(rpm) / system.mean_mesh_stiffness)
 
 
+# How a recorded set's classes are scored against the paper's: "period" (the report's rule since
+# scoring = "period" was recorded: 1, 2, 4 as P1, P2, P4, anything else as chaos) or "strict" (only
+# identical names agree: other periods and QP never do; every set recorded without a "scoring" field).
+SCORING = "period"
+
+
 def _sweep_score(system, param, grid, intervals, rpm, transient, samples, start, threads, lyapunov_periods):
     """(overall, per class, failed, classes) of one sweep, scored as the report scores it
     (classes_of with the Lyapunov exponent, regime_table against the paper's intervals)."""
     r = bifurcation(system, param, grid, rpm=rpm, transient=transient, samples=samples, threads=threads,
                     start=start, method="propagator", lyapunov=True, lyapunov_periods=lyapunov_periods)
     classes = classes_of(r)
-    rows, overall = regime_table(grid, classes, intervals)
+    rows, overall = regime_table(grid, classes, intervals, scored_as=period_class if SCORING == "period" else None)
     return overall, per_class(rows), int((r.status != "ok").sum()), list(classes)
 
 
@@ -310,7 +329,8 @@ def fresh_record(values, phase, got, args, **extra):
     """One recorded set with both starts of both sweeps (score_fresh's ``got``) and its grids."""
     return {"values": values, "phase": phase, **extra, "grid_rpm": [500.0, 3000.0, args.step],
             "grid_K": [1.0, 10.0, args.k_step], "transient": args.transient, "samples": args.poincare,
-            "lyapunov_periods": args.lyapunov_periods, "start": "up,fresh", "k_rpm": values[K_RPM], **got}
+            "lyapunov_periods": args.lyapunov_periods, "start": "up,fresh", "k_rpm": values[K_RPM],
+            "scoring": SCORING, **got}
 
 
 def perturbed(base, names, by=0.05):
@@ -321,6 +341,19 @@ def perturbed(base, names, by=0.05):
             continue
         for sgn in (-1, 1):
             yield n, by * sgn, {**base, n: base[n] * (1 + by * sgn)}
+
+
+def robustness(base, phase, speeds, ks, results, args):
+    """+-5 % of each drive parameter of ``base``, all four sweeps, each recorded under ``phase``; the
+    K-sweep speed is the sweep's operating point, not a property of the drive, so it is kept."""
+    print("robustness of", json.dumps(base), flush=True)
+    for n, by, v in perturbed(base, NAMES):
+        got, value = score_fresh(system_of(v), v[K_RPM], speeds, ks, args.transient, args.poincare,
+                                 args.threads, args.lyapunov_periods)
+        results.append(fresh_record(v, phase, got, args, perturbed=n, by=by))
+        save(args.out, results)
+        print(f"robust {n} {by:+.2f} speed {got['agreement']:.3f}/{got['agreement_fresh']:.3f}"
+              f" K {got['k_agreement']:.3f}/{got['k_agreement_fresh']:.3f} score {value:.3f}", flush=True)
 
 
 def to_values(x):
@@ -394,7 +427,7 @@ def search(args):
                                      args.threads, args.lyapunov_periods)
         rec = {"values": values, "agreement": overall, "per_class": per, "failed_or_diverged": bad,
                "phase": phase, "grid_rpm": [500.0, 3000.0, args.step], "transient": args.transient,
-               "samples": args.poincare, "start": "up", "seed": args.seed}
+               "samples": args.poincare, "start": "up", "seed": args.seed, "scoring": SCORING}
         value = overall
         if args.joint:
             k_overall, k_per, k_bad, _ = score_k(system, values[K_RPM], ks, args.transient, args.poincare,
@@ -422,7 +455,7 @@ def search(args):
     if args.x0:
         x0 = encode({**DEFAULTS, **json.loads(args.x0)})
     elif args.x0_shipped:
-        x0 = encode({**SHIPPED, K_RPM: 1150.0})
+        x0 = encode({**PREVIOUS, K_RPM: 1150.0})
     elif args.fresh and c is not None:
         # The local fresh-start stage starts from the centre itself (one member of the first population).
         x0 = encode(c)
@@ -469,7 +502,7 @@ def confirm(args):
         f, rpm = coupled_modes(s)
         rec = {"values": values, "agreement": overall, "per_class": per, "failed_or_diverged": bad,
                "phase": phase, "grid_rpm": [500.0, 3000.0, args.step], "transient": args.transient,
-               "samples": args.poincare, "start": start, "classes": classes,
+               "samples": args.poincare, "start": start, "classes": classes, "scoring": SCORING,
                "modes_hz": list(f), "mode_rpm": list(rpm), "te_over_static_deflection": te_ratio(s)}
         text = ""
         value = overall
@@ -509,17 +542,7 @@ def confirm(args):
                   f"score {value:.3f} {time.perf_counter() - t0:.0f} s", flush=True)
             scores.append(value)
         if args.robust and scores:
-            # +-5 % of each drive parameter of the best set, all four sweeps; the K-sweep speed is the
-            # sweep's operating point, not a property of the drive, so it is kept.
-            base = picked[int(np.argmax(scores))]
-            print("robustness of", json.dumps(base), flush=True)
-            for n, by, v in perturbed(base, NAMES):
-                got, value = score_fresh(system_of(v), v[K_RPM], speeds, ks, args.transient, args.poincare,
-                                         args.threads, args.lyapunov_periods)
-                results.append(fresh_record(v, "robust-fresh", got, args, perturbed=n, by=by))
-                save(args.out, results)
-                print(f"robust {n} {by:+.2f} speed {got['agreement']:.3f}/{got['agreement_fresh']:.3f}"
-                      f" K {got['k_agreement']:.3f}/{got['k_agreement_fresh']:.3f} score {value:.3f}", flush=True)
+            robustness(picked[int(np.argmax(scores))], "robust-fresh", speeds, ks, results, args)
         return
     if args.include_preset:
         picked.insert(0, {**PRESET, K_RPM: args.k_rpm or 1150.0} if args.joint else PRESET)
@@ -565,15 +588,174 @@ def kscan(args):
                                 "speed_confirmed": speed, "start": start, "k_rpm": float(rpm), "k_agreement": o,
                                 "k_per_class": per, "k_failed_or_diverged": bad, "k_classes": cl,
                                 "grid_K": [1.0, 10.0, args.k_step], "transient": args.transient,
-                                "samples": args.poincare})
+                                "samples": args.poincare, "scoring": SCORING})
                 text.append(f"{start} {o:.3f} { {k: round(x, 2) for k, x in per.items()} }")
             print(" ", rpm, " | ".join(text), flush=True)
         save(args.out, results)
 
 
+def period_agreements(entry):
+    """The four agreements of a recorded set (keys of GOALS) scored by the period rule, from its
+    recorded classes (a set recorded under the strict rule is rescored without a new sweep);
+    None when the record lacks a sweep's classes."""
+    keys = {"speed_up": ("classes", "grid_rpm", PAPER_SPEED), "speed_fresh": ("classes_fresh", "grid_rpm", PAPER_SPEED),
+            "k_up": ("k_classes", "grid_K", PAPER_K), "k_fresh": ("k_classes_fresh", "grid_K", PAPER_K)}
+    out = {}
+    for name, (key, grid, intervals) in keys.items():
+        if key not in entry:
+            return None
+        lo, hi, step = entry[grid]
+        values = np.round(np.arange(lo, hi + 1e-9, step), 10)
+        out[name] = regime_table(values, entry[key], intervals, scored_as=period_class)[1]
+    return out
+
+
+def rescore(args):
+    """Ranks every full-grid set of the record (both starts of both sweeps, 10 rpm, dK = 0.05) by the
+    fresh objective under the period rule, from the recorded classes, and confirms the best --top
+    distinct sets by sweeping them again (phase "confirm-period"), with --robust the +-5 % robustness
+    of the best confirmed one (phase "robust-period")."""
+    speeds = np.arange(500.0, 3000.0 + 1e-9, args.step)
+    ks = k_grid(args.k_step)
+    results = load(args.out)
+    ranked, seen = [], set()
+    for r in results:
+        if r.get("start") != "up,fresh" or r.get("grid_rpm", [0, 0, 0])[2] != 10.0 or r.get("grid_K", [0, 0, 0])[2] != 0.05:
+            continue
+        agr = period_agreements(r)
+        key = tuple(round(r["values"][n], 6) for n in sorted(r["values"]))
+        if agr is None or key in seen:
+            continue
+        seen.add(key)
+        ranked.append((fresh_of(agr), agr, r))
+    ranked.sort(key=lambda t: -t[0])
+    four = sum(min(a[n] - g for n, g in GOALS.items()) >= 0 for _, a, _ in ranked)
+    print(f"{len(ranked)} full-grid sets; {four} meet all four goals by the period rule", flush=True)
+    scores, picked = [], []
+    for i, (value, agr, r) in enumerate(ranked[:args.top]):
+        values = {**DEFAULTS, **r["values"]}
+        print(i, f"recorded (period rule) {value:.4f}", {n: round(a, 3) for n, a in agr.items()}, r["phase"],
+              json.dumps(values), flush=True)
+        s = system_of(values)
+        got, v = score_fresh(s, values[K_RPM], speeds, ks, args.transient, args.poincare, args.threads,
+                             args.lyapunov_periods)
+        f, rpm = coupled_modes(s)
+        results.append(fresh_record(values, "confirm-period", got, args, rank=i, candidates=r["phase"],
+                                    modes_hz=list(f), mode_rpm=list(rpm), te_over_static_deflection=te_ratio(s)))
+        save(args.out, results)
+        print(f"  confirmed speed {got['agreement']:.3f}/{got['agreement_fresh']:.3f} K "
+              f"{got['k_agreement']:.3f}/{got['k_agreement_fresh']:.3f} at {values[K_RPM]:.1f} rpm score {v:.4f}",
+              flush=True)
+        scores.append(v)
+        picked.append(values)
+    if args.robust and scores:
+        robustness(picked[int(np.argmax(scores))], "robust-period", speeds, ks, results, args)
+
+
+# A compass step in the K-sweep speed is this many rpm per unit of relative step (0.04 -> 10 rpm).
+K_RPM_SCALE = 250.0
+
+
+def segment(c, d, t):
+    """The set a fraction t of the way from c to d (log-scaled ranges in log space, the K speed and the
+    other continuous ones linearly); c and d must share the integer options."""
+    out = dict(c)
+    for n in list(c):
+        if n in RANGES and RANGES[n][2] is None:
+            if c[n] != d[n]:
+                raise ValueError(f"--toward: {n} differs ({c[n]} against {d[n]}); a segment keeps the options")
+            continue
+        log = n in RANGES and RANGES[n][2] and c[n] > 0 and d[n] > 0
+        out[n] = math.exp((1 - t) * math.log(c[n]) + t * math.log(d[n])) if log else (1 - t) * c[n] + t * d[n]
+    return out
+
+
+def compass_moves(x, names, step, bounds):
+    """(name, sign, set) of one poll: each continuous parameter of x up and down by its step, relative
+    (the K speed by step * K_RPM_SCALE rpm), kept in its bounds; moves a bound blocks are left out."""
+    for n in names:
+        for sgn in (1, -1):
+            lo, hi = bounds[n]
+            if n == K_RPM:
+                v = x[n] + sgn * step * K_RPM_SCALE
+            else:
+                v = x[n] * (1 + sgn * step)
+            v = min(max(v, lo), hi)
+            if v != x[n]:
+                yield n, sgn, {**x, n: v}
+
+
+def pattern(args):
+    """A compass search of the fresh objective (all four sweeps) on the given grids, from --around.
+
+    DE's population spreads its budget over the whole box; near a good set a compass search polls each
+    parameter up and down by a relative step, moves to the first better set (and repeats that move while
+    it gains), and halves the step when a whole poll gains nothing, down to --min-width. With --toward,
+    the segment from --around to that set is scored first (--segments points) and the search starts from
+    its best point. Every scored set is recorded (phase "pattern-fresh" plus "-full" on the report's
+    grids)."""
+    speeds = np.arange(500.0, 3000.0 + 1e-9, args.step)
+    ks = k_grid(args.k_step)
+    results = load(args.out)
+    t0 = time.perf_counter()
+    c = {**DEFAULTS, **json.loads(args.around)}
+    phase = "pattern-fresh" + ("-full" if args.step == 10.0 and args.k_step == 0.05 else "")
+    lo_k, hi_k = K_RPM_WINDOWS[window_of(c[K_RPM])]
+    bounds = {n: (lo, hi) for n, (lo, hi, log, _) in RANGES.items() if log is not None}
+    bounds[K_RPM] = (lo_k, hi_k)
+    names = list(bounds)
+    seen = {}
+
+    class OutOfTime(Exception):
+        pass
+
+    def f(values, how):
+        key = tuple(round(values[n], 9) for n in sorted(values))
+        if key in seen:
+            return seen[key]
+        if time.perf_counter() - t0 > args.budget:
+            raise OutOfTime
+        got, value = score_fresh(system_of(values), values[K_RPM], speeds, ks, args.transient, args.poincare,
+                                 args.threads, args.lyapunov_periods)
+        results.append(fresh_record(values, phase, got, args, around=c, move=how))
+        save(args.out, results)
+        seen[key] = value
+        print(f"{len(results)} {how} speed {got['agreement']:.3f}/{got['agreement_fresh']:.3f} K "
+              f"{got['k_agreement']:.3f}/{got['k_agreement_fresh']:.3f} at {values[K_RPM]:.1f} rpm "
+              f"score {value:.4f} {time.perf_counter() - t0:.0f} s", flush=True)
+        return value
+
+    try:
+        x, fx = c, f(c, "centre")
+        if args.toward:
+            d = {**DEFAULTS, **json.loads(args.toward)}
+            for t in np.linspace(0.0, 1.0, args.segments + 2)[1:]:
+                y = segment(c, d, float(t))
+                fy = f(y, f"segment {t:.3f}")
+                if fy > fx:
+                    x, fx = y, fy
+        step = args.width
+        while step >= args.min_width:
+            gained = False
+            for n, sgn, y in compass_moves(x, names, step, bounds):
+                fy = f(y, f"{n} {sgn * step:+.4f}")
+                while fy > fx + 1e-12:
+                    x, fx, gained = y, fy, True
+                    z = next((z for m, s, z in compass_moves(x, [n], step, bounds) if s == sgn), None)
+                    if z is None:
+                        break
+                    y, fy = z, f(z, f"{n} {sgn * step:+.4f} again")
+            if not gained:
+                step /= 2
+                print(f"step {step:.4f}", flush=True)
+    except OutOfTime:
+        print("time budget reached")
+    print("best", f"{fx:.4f}", json.dumps(x))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("mode", choices=("search", "confirm", "kscan"))
+    ap.add_argument("mode", choices=("search", "confirm", "kscan", "pattern", "rescore"))
     ap.add_argument("--step", type=float, default=None, help="speed grid step (rpm; search 50, confirm 10)")
     ap.add_argument("--phase", default="confirm",
                     help="confirm: the phase name recorded (e.g. 'rescore' for a finer search-stage re-scoring)")
@@ -600,7 +782,7 @@ def main():
     ap.add_argument("--min-up", type=float, default=0.62, help="kscan: least confirmed speed agreement, up")
     ap.add_argument("--min-fresh", type=float, default=0.58, help="kscan: least confirmed speed agreement, fresh")
     ap.add_argument("--include-shipped", action="store_true", help="kscan: also the shipped preset (as set 0)")
-    ap.add_argument("--x0-shipped", action="store_true", help="search: the shipped preset in the first population")
+    ap.add_argument("--x0-shipped", action="store_true", help="search: the preset shipped before set E in the first population")
     ap.add_argument("--joint", action="store_true", help="score the K sweep too: min(speed, K agreement)")
     ap.add_argument("--fresh", action="store_true",
                     help="with --joint: the fresh-start sweeps too; score = least margin to the four goals")
@@ -611,7 +793,12 @@ def main():
                     help="search: the K-sweep speed in any of the paper's P2 windows (1080-1160, 2000-2110, "
                          "2680-2830 rpm); with --around, in the centre's window")
     ap.add_argument("--x0", default=None, help="search: a JSON set as one member of the first population")
+    ap.add_argument("--toward", default=None, help="pattern: a JSON set; the segment to it is scored first")
+    ap.add_argument("--segments", type=int, default=4, help="pattern: inner points of the --toward segment")
+    ap.add_argument("--min-width", type=float, default=0.005, help="pattern: the least relative step")
     args = ap.parse_args()
+    if args.mode == "pattern" and (not args.around or not args.fresh or not args.joint):
+        ap.error("pattern needs --around, --joint and --fresh")
     if args.k_windows and (not args.joint or args.k_rpm is not None):
         ap.error("--k-windows needs --joint and no --k-rpm")
     if args.fresh and not args.joint:
@@ -628,7 +815,7 @@ def main():
         args.poincare = 32 if args.mode == "search" else 64
     if args.lyapunov_periods is None:
         args.lyapunov_periods = 100 if args.mode == "search" else 500
-    {"search": search, "confirm": confirm, "kscan": kscan}[args.mode](args)
+    {"search": search, "confirm": confirm, "kscan": kscan, "pattern": pattern, "rescore": rescore}[args.mode](args)
 
 
 if __name__ == "__main__":

@@ -103,7 +103,7 @@ def test_iso1328_grades_step_by_sqrt2():
 
 def test_given_deviations_and_bad_input():
     drive = gearcore.presets.paper_drive()
-    base = iso6336_dynamic_factor(drive.system, drive.pair, [800.0], f_pb=0.0, f_fa=0.0, running_in=0.0)
+    base = iso6336_dynamic_factor(drive.system, drive.pair, [500.0], f_pb=0.0, f_fa=0.0, running_in=0.0)
     # With perfect gears and no tip relief only the B_k term is left: Kv - 1 = N C_v3 (subcritical).
     assert base["range"][0] == "subcritical"
     assert base["kv"][0] - 1.0 == pytest.approx(base["N"][0] * 0.23, rel=1e-12)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from gearcore import bifurcation, presets
+from gearcore.classify import period_class
 from gearcore.config import load_drive
 from gearcore.paper import PAPER_K, PAPER_SPEED, PRESET_K_SWEEP, _resolve_drive, class_of, regime_table, reproduce
 
@@ -44,9 +45,12 @@ def test_regime_tables_come_from_the_arrays(quick_run):
                                         ("k_sweep_fresh", PAPER_K, "K", "fresh")):
         d = np.load(out / "data" / f"{name}.npz")
         classes = [class_of(p, s, l) for p, s, l in zip(d["period"], d["status"], d["lyapunov"])]
-        rows, overall = regime_table(d["values"], classes, intervals)
+        # Scored by the period rule (1, 2, 4 as P1, P2, P4, anything else as chaos); the strict
+        # agreement, identical names only, beside it.
+        rows, overall = regime_table(d["values"], classes, intervals, scored_as=period_class)
         table = summary[key] if start is None else summary[key][start]
         assert overall == pytest.approx(table["agreement"])
+        assert regime_table(d["values"], classes, intervals)[1] == pytest.approx(table["strict_agreement"])
         for (lo, hi, want, n, found, frac), saved in zip(rows, table["rows"]):
             assert saved[3] == n and saved[4] == found
             line = f"| {lo:g}-{hi:g} | {want} | {n} | {found} |"
@@ -108,7 +112,7 @@ def test_presets_carry_their_k_speed_and_sources():
     assert rows["mesh.backlash"][1] == "ASSUMED" and rows["pinion.teeth"] == ("23", "GIVEN", "")
     # Every key the file sets is listed, marked or not.
     assert rows["mesh.points"] == ("720", "-", "") and rows["drive.dof"] == ("3", "-", "")
-    assert PRESET_K_SWEEP["paper"][0] == 1150.0 and 2680.0 <= PRESET_K_SWEEP["paper_k"][0] <= 2830.0
+    assert 2680.0 <= PRESET_K_SWEEP["paper"][0] <= 2830.0 and 2680.0 <= PRESET_K_SWEEP["paper_k"][0] <= 2830.0
     assert d.system.motor_power == 800000.0 and d.data["mesh"]["stiffness"] == "computed"
 
 

@@ -5,12 +5,14 @@
 import numpy as np
 
 from gearcore import bifurcation, presets
+from gearcore.classify import period_class
 from gearcore.paper import PAPER_SPEED, classes_of, regime_table
 
-# Measured for the shipped preset (computed stiffness, widened calibration) on this grid with the
-# propagator: 0.639 (62 of 97 points); the bound leaves one grid point of slack against platform
-# round-off in the chaotic bands.
-MEASURED = 0.6392
+# Measured for the shipped preset (set E of docs/paper.md: computed stiffness, 750 kW at constant
+# power) on this grid from fresh starts with the propagator, scored by the report's period rule:
+# 0.608 (59 of 97 points; the up-sweep 0.619); the bound leaves one grid point of slack against
+# platform round-off in the chaotic bands.
+MEASURED = 0.6082
 SLACK = 1.0 / 101
 
 
@@ -19,7 +21,7 @@ def test_shipped_preset_agrees_with_the_paper_on_the_speed_classes():
     r = bifurcation(presets.paper(), "rpm", speeds, transient=6000, samples=64, lyapunov=True,
                     lyapunov_periods=500, method="propagator")
     assert np.all(r.status == "ok")
-    _, agreement = regime_table(speeds, classes_of(r), PAPER_SPEED)
+    _, agreement = regime_table(speeds, classes_of(r), PAPER_SPEED, scored_as=period_class)
     assert agreement >= MEASURED - SLACK
     # Better than the trivial answer "period 1 everywhere", which the agreement must beat.
     _, trivial = regime_table(speeds, np.full(speeds.size, "P1"), PAPER_SPEED)

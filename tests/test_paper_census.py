@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from gearcore.paper import PAPER_K, PAPER_SPEED, class_of, regime_table
+from gearcore.classify import period_class
 from gearcore.paper_census import census_locations, coexistence, paper_class
 
 
@@ -21,7 +22,9 @@ def test_coexistence_column_is_recomputed_from_the_saved_arrays(paper_quick):
         assert d["att_fraction"][a].sum() + d["loc_diverged"][i] + d["loc_failed"][i] == pytest.approx(1.0)
         want = paper_class(PAPER_SPEED if d["loc_param"][i] == "rpm" else PAPER_K, float(d["loc_value"][i]))
         assert want == d["loc_paper"][i] == row[2]
-        among = "-" if want == "-" else ("yes" if want in [c[0] for c in coex] else "no")
+        # Matched by the period rule of the regime tables; an unstable orbit stands for no class.
+        found = [period_class(c[0]) for c in coex if not c[0].endswith(" unstable")]
+        among = "-" if want == "-" else ("yes" if want in found else "no")
         assert among == row[6]
         among_count += among == "yes"
         assert f"| {row[0]} | {row[1]} | {row[2]} | {row[3]} |" in md and md.count(f"| {row[6]} |") >= 1
@@ -34,7 +37,8 @@ def test_coexistence_never_enters_the_agreement(paper_quick):
     # The agreement is the primary (sweep) class's, from the sweep's arrays alone.
     d = np.load(out / "data" / "speed_sweep.npz")
     classes = [class_of(p, s, l) for p, s, l in zip(d["period"], d["status"], d["lyapunov"])]
-    assert summary["speed"]["agreement"] == pytest.approx(regime_table(d["values"], classes, PAPER_SPEED)[1])
+    assert summary["speed"]["agreement"] == pytest.approx(
+        regime_table(d["values"], classes, PAPER_SPEED, scored_as=period_class)[1])
     assert "NOT agreement" in md and "never counted in the agreement" in md
     # The primary column is the sweep's class at the nearest grid point.
     c = np.load(out / "data" / "census.npz")

@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 
 import gearcore
-from gearcore.paper import K_SWEEP_RPM, PAPER_SPEED, PAPER_TITLE
+from gearcore.paper import PAPER_SPEED, PAPER_TITLE, PRESET_K_SWEEP
 from gearcore.paper_continuation import coverage, paper_transitions, special_rows
 
 
 def _model(param, value):
     system = gearcore.presets.paper()
-    return system.model(value) if param == "rpm" else system.with_support_ratio(value).model(K_SWEEP_RPM)
+    return system.model(value) if param == "rpm" else system.with_support_ratio(value).model(PRESET_K_SWEEP["paper"][0])
 
 
 def _distance(kind, mu):

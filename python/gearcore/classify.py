@@ -4,7 +4,8 @@
 
 import numpy as np
 
-__all__ = ["CHAOS_THRESHOLD", "class_of", "classes_of", "floquet_classes", "per_class", "regime_table"]
+__all__ = ["CHAOS_THRESHOLD", "class_of", "classes_of", "floquet_classes", "per_class", "period_class",
+           "regime_table"]
 
 # A non-periodic point is chaotic when its largest Lyapunov exponent (per unit tau) exceeds this;
 # below it the response is quasi-periodic or still settling (the gear bearing mode of the paper's
@@ -54,6 +55,28 @@ def classes_of(result):
     return np.array([class_of(p, s, l) for p, s, l in zip(result.period, result.status, lyap)])
 
 
+def period_class(name):
+    """The class a point is scored as against the paper's four (P1, P2, P4, chaos): taken from the
+    period, 1, 2 and 4 as P1, P2 and P4 and anything else (another period, chaos, QP) as chaos.
+    The paper's classes come from its bifurcation diagrams, where a period-8 orbit or a torus
+    shows as a cloud of points like chaos. Failed and diverged points keep their name (they have
+    no period and never agree).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> [period_class(c) for c in ("P1", "P2", "P3", "P4", "P8", "QP", "chaos", "failed")]
+    ['P1', 'P2', 'chaos', 'P4', 'chaos', 'chaos', 'chaos', 'failed']
+    """
+    name = str(name)
+    if name in ("P1", "P2", "P4", "failed", "diverged"):
+        return name
+    return "chaos"
+
+
 def in_interval(values, lo, hi):
     """Whether ``values`` lie in the paper's stated interval [lo, hi], with a margin of 1e-9 for the
     rounding of grid values (a grid point on an end belongs to the interval).
@@ -71,11 +94,13 @@ def in_interval(values, lo, hi):
     return (values >= lo - 1e-9) & (values <= hi + 1e-9)
 
 
-def regime_table(values, classes, intervals):
+def regime_table(values, classes, intervals, scored_as=None):
     """For each stated interval: the grid points inside it, what gearcore finds there and the
     fraction that agrees. Returns (rows, overall), rows = [(lo, hi, paper_class, n, found, frac)].
 
-    ``found`` summarises gearcore's classes on the interval by count ("P1 x5, chaos x2").
+    ``found`` summarises gearcore's classes on the interval by count ("P1 x5, chaos x2"), as found;
+    a point agrees when ``scored_as(class)`` (default: the class itself; :func:`period_class` for
+    the paper's rule) is the interval's class.
 
     Returns
     -------
@@ -92,6 +117,7 @@ def regime_table(values, classes, intervals):
     """
     values = np.asarray(values, dtype=float)
     classes = np.asarray(classes)
+    scored = classes if scored_as is None else np.array([scored_as(c) for c in classes], dtype=str)
     rows = []
     agree = total = 0
     for lo, hi, want in intervals:
@@ -101,7 +127,7 @@ def regime_table(values, classes, intervals):
         uniq, counts = np.unique(got, return_counts=True) if n else ([], [])
         order = np.argsort(-np.asarray(counts)) if n else []
         found = ", ".join(f"{uniq[i]} x{counts[i]}" for i in order) if n else "(no grid point)"
-        k = int((got == want).sum())
+        k = int((scored[inside] == want).sum())
         rows.append((lo, hi, want, n, found, k / n if n else float("nan")))
         agree += k
         total += n

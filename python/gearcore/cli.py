@@ -429,7 +429,7 @@ def build_parser():
     p.add_argument("--drive", default="paper",
                    help="the drive: a preset ('paper', or 'paper_k', which favours the K sweep) or a 3-DOF drive file")
     p.add_argument("--k-rpm", type=float, default=None, dest="k_rpm",
-                   help="pinion speed of the K sweep (rpm); default: the preset's (paper 1150, paper_k 2745.5), "
+                   help="pinion speed of the K sweep (rpm); default: the preset's (paper 2752.4, paper_k 2745.5), "
                         "1150 for a drive file")
     p.add_argument("--quick", action="store_true", help="coarse grids: the whole pipeline in under a minute")
     p.add_argument("--threads", type=int, default=None, help="OpenMP threads (None: all cores)")

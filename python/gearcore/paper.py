@@ -20,7 +20,7 @@ from .simulate import simulate
 from .system import Adhesion
 from . import paper_census, paper_continuation as branches, paper_period2, paper_responses
 from .classify import (CHAOS_THRESHOLD, class_of, classes_of, floquet_classes,  # noqa: F401
-                       per_class, regime_table)
+                       per_class, period_class, regime_table)
 
 __all__ = ["CHAOS_THRESHOLD", "PAPER_SPEED", "PAPER_K", "PAPER_FLOQUET_SPEED", "PAPER_FLOQUET_K",
            "Settings", "class_of", "classes_of", "regime_table", "reproduce"]
@@ -48,14 +48,17 @@ RESPONSE_SPEEDS = (1000.0, 1150.0, 1600.0)        # Figs. 8-10
 RESPONSE_K = (2.5, 5.5, 7.5)                      # Figs. 13-15
 MULTIPLIER_SPEEDS = (650.0, 1000.0, 1450.0, 2250.0, 2500.0, 2850.0)  # Fig. 18
 MULTIPLIER_K = (3.0, 4.7, 5.4, 5.9)               # Fig. 20
-# The paper does not say at which speed it swept K; 1150 rpm is where its own speed sweep has the
-# period-2 response its K sweep reports at the nominal K = 2 (an assumption, stated in the report).
+# The paper does not say at which speed it swept K. For a drive file without a searched K speed,
+# 1150 rpm is where the paper's own speed sweep has the period-2 response its K sweep reports at the
+# nominal K = 2 (an assumption, stated in the report).
 K_SWEEP_RPM = 1150.0
 _K_SWEEP_REASON = ("it is where its own speed sweep has the period-2 response that its K sweep reports at "
                    "the nominal K = 2")
-# Each preset's K-sweep speed (rpm) and the reason for it: paper_k's was searched with its calibration.
+# Each preset's K-sweep speed (rpm) and the reason for it: searched with the preset's calibration.
 PRESET_K_SWEEP = {
-    "paper": (K_SWEEP_RPM, _K_SWEEP_REASON),
+    "paper": (2752.4, "the speed searched together with this preset's calibration, in the third of the "
+                      "paper's period-2 speed windows (2680-2830 rpm), where the mesh frequency is twice the "
+                      "second coupled mode at K = 2"),
     "paper_k": (2745.5, "the speed searched together with this preset's calibration, in the third of the "
                         "paper's period-2 speed windows (2680-2830 rpm), where the mesh frequency is twice the "
                         "second coupled mode at K = 2"),
@@ -197,14 +200,26 @@ _STARTS_TEXT = ("The sweeps of the figures and of the first regime tables are co
                 "rest; the goals of the calibration are stated for both.")
 
 
-def _regime_block(rep, title, unit, values, classes, intervals):
-    rows, overall = regime_table(values, classes, intervals)
+_PERIOD_RULE = ("classes taken from the period: 1, 2, 4 as P1, P2, P4, anything else (another period, "
+                "chaos, QP) as chaos, as the paper's bifurcation diagrams show them")
+
+
+def _regime_block(rep, title, unit, values, classes, intervals, by_period=False):
+    """A regime table against the paper's ``intervals``; with ``by_period`` scored by the period
+    rule (period_class), with the agreement that counts only identical class names beside it.
+    Returns (rows, overall, strict overall or None)."""
+    rows, overall = regime_table(values, classes, intervals, scored_as=period_class if by_period else None)
     rep.h(3, title)
     rep.table([f"interval ({unit})", "paper", "grid points", "gearcore finds", "agreement"],
               [(f"{lo:g}-{hi:g}", want, n, found, _fmt(frac)) for lo, hi, want, n, found, frac in rows])
-    rep.p(f"Agreement over all stated intervals: {_fmt(overall)} of the grid points. Per class: "
+    strict, rule = None, ""
+    if by_period:
+        strict = regime_table(values, classes, intervals)[1]
+        rule = (f" ({_PERIOD_RULE}; counting only identical names, other periods and QP never agreeing: "
+                f"{_fmt(strict)})")
+    rep.p(f"Agreement over all stated intervals: {_fmt(overall)} of the grid points{rule}. Per class: "
           + ", ".join(f"{k} {_fmt(v)}" for k, v in per_class(rows).items()) + ".")
-    return rows, overall
+    return rows, overall, strict
 
 
 def _save(out, name, result, extra=None):
@@ -340,13 +355,15 @@ def _sweep_pair(run, what, name, param, values, label, **kw):
 def _scored_pair(rep, title, unit, values, up, fresh, intervals, floquet_title, floquet_intervals):
     """The regime tables of a _sweep_pair (up-sweep, fresh starts, the up-sweep's Floquet stability)
     against the paper's ``intervals`` and ``floquet_intervals``; their summary entry."""
-    rows, agree = _regime_block(rep, f"Regime table: {title}", unit, values, classes_of(up), intervals)
-    f_rows, f_agree = _regime_block(rep, f"Regime table: {title}, fresh starts", unit, values, classes_of(fresh),
-                                    intervals)
-    fl_rows, fl_agree = _regime_block(rep, f"Regime table: {floquet_title}", unit, values, floquet_classes(up),
-                                      floquet_intervals)
-    return {"agreement": agree, "rows": rows, "per_class": per_class(rows),
-            "fresh": {"agreement": f_agree, "rows": f_rows, "per_class": per_class(f_rows)},
+    rows, agree, strict = _regime_block(rep, f"Regime table: {title}", unit, values, classes_of(up), intervals,
+                                        by_period=True)
+    f_rows, f_agree, f_strict = _regime_block(rep, f"Regime table: {title}, fresh starts", unit, values,
+                                              classes_of(fresh), intervals, by_period=True)
+    fl_rows, fl_agree, _ = _regime_block(rep, f"Regime table: {floquet_title}", unit, values, floquet_classes(up),
+                                         floquet_intervals)
+    return {"agreement": agree, "strict_agreement": strict, "rows": rows, "per_class": per_class(rows),
+            "fresh": {"agreement": f_agree, "strict_agreement": f_strict, "rows": f_rows,
+                      "per_class": per_class(f_rows)},
             "floquet_agreement": fl_agree, "floquet_rows": fl_rows}
 
 
@@ -397,9 +414,9 @@ def _computed_speed_sweep(run, speeds):
              "paper_fit": "Fig. 6 with the paper's eq. (24) stiffness fit instead of the computed "
                           "stiffness of the preset."}[other], "pinion speed (rpm)")
     title = "computed mesh stiffness" if other == "computed" else "the paper's fit"
-    c_rows, c_agree = _regime_block(run.rep, f"Regime table: speed, {title}", "rpm", speeds,
-                                    classes_of(spc), PAPER_SPEED)
-    run.summary[f"speed_{other}"] = {"agreement": c_agree, "rows": c_rows}
+    c_rows, c_agree, c_strict = _regime_block(run.rep, f"Regime table: speed, {title}", "rpm", speeds,
+                                              classes_of(spc), PAPER_SPEED, by_period=True)
+    run.summary[f"speed_{other}"] = {"agreement": c_agree, "strict_agreement": c_strict, "rows": c_rows}
 
 
 def _with_stiffness(run, option):
@@ -643,7 +660,7 @@ def reproduce(out, *, drive="paper", k_sweep_rpm=None, quick=False, threads=None
         ASSUMED comments become the report's source column), or a Drive. The regime tables compare
         it with the paper's classes all the same.
     k_sweep_rpm : float, optional
-        Pinion speed of the K sweep (rpm). None: the preset's (:data:`PRESET_K_SWEEP`: 1150 rpm for
+        Pinion speed of the K sweep (rpm). None: the preset's (:data:`PRESET_K_SWEEP`: 2752.4 rpm for
         "paper", 2745.5 rpm for "paper_k"), or 1150 rpm for any other drive.
 
     Returns

@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from .attractors import attractors
-from .classify import class_of, in_interval
+from .classify import class_of, in_interval, period_class
 
 __all__ = ["census_locations", "coexistence", "paper_class"]
 
@@ -140,7 +140,9 @@ def section(run):
                 att[key].append(val)
         rows = coexistence([a.period for a in c.attractors], [a.lyapunov for a in c.attractors],
                            [a.fraction for a in c.attractors], stable)
-        among = "-" if want == "-" else ("yes" if want in [r[0] for r in rows] else "no")
+        # An orbit that a start stayed on while unstable is no attractor: it never stands for a class.
+        found = [period_class(r[0]) for r in rows if not r[0].endswith(" unstable")]
+        among = "-" if want == "-" else ("yes" if want in found else "no")
         table.append((param, f"{value:g}", want, primary, f"{sweep.values[k]:g}", _text(rows, c.diverged, c.failed),
                       among))
     np.savez(os.path.join(run.out, "data", "census.npz"), **{f"loc_{k}": np.asarray(v) for k, v in loc.items()},
@@ -152,7 +154,8 @@ def section(run):
           "grouped by their Poincare points and Lyapunov exponents; classes as in the regime tables (QP: not "
           "periodic, exponent not above the chaos threshold; a QP set with a clearly negative exponent is most "
           "likely a start still settling, not an attractor of its own; 'unstable': a start that stayed on an "
-          "unstable orbit). The primary class is "
+          "unstable orbit); a class matches the paper's by the period rule of the regime tables (P1, P2, P4, "
+          "anything else as chaos). The primary class is "
           "the continuation up-sweep's at the nearest grid point, the one the first regime tables score. The last column "
           "says whether the paper's class is among the coexisting attractors: it is NOT agreement, is never counted "
           "in the agreement figures, and an attractor reached from few random starts may be one that a drive run "
@@ -160,7 +163,7 @@ def section(run):
     rep.table(["param", "value", "paper", "primary (sweep)", "sweep grid point",
                "coexisting: class fraction of starts, largest exponent", "paper's class among them"], table)
     scored = [r for r in table if r[2] != "-"]
-    n_primary = sum(r[2] == r[3] for r in scored)
+    n_primary = sum(r[2] == period_class(r[3]) for r in scored)
     n_among = sum(r[6] == "yes" for r in scored)
     rep.p(f"At the {len(scored)} census points with a stated paper class the primary attractor has the paper's "
           f"class at {n_primary}; the paper's class is among the coexisting attractors at {n_among} (not agreement: "

@@ -1,6 +1,6 @@
 # Ready-made drives: the paper's locomotive gear, as a GearSystem and as a drive file, with the
-# source of every parameter; two calibrations of what the paper leaves out ("paper" meets the speed
-# sweep's goals, "paper_k" favours the K sweep).
+# source of every parameter; two calibrations of what the paper leaves out ("paper", set E, meets the
+# goals of both sweeps; "paper_k", set C, its near neighbour, favours the K sweep).
 """Presets: ``gearcore.presets.paper()`` and ``gearcore.presets.paper(preset="paper_k")``."""
 
 import pathlib
@@ -9,8 +9,8 @@ import re
 __all__ = ["NAMES", "paper", "paper_drive", "paper_file", "paper_sources"]
 
 _HERE = pathlib.Path(__file__).resolve().parent
-# The presets by name: the paper's drive with the calibration that meets the speed sweep's goals
-# (the default), and set C of docs/paper.md, which meets the K sweep's and reproduces period 2.
+# The presets by name: the paper's drive with set E of docs/paper.md, which meets the goals of the
+# speed and K sweeps (the default), and set C, its near neighbour, with the K sweep's chaos.
 NAMES = {"paper": "paper.toml", "paper_k": "paper_k.toml"}
 
 
