@@ -176,7 +176,7 @@ def _sweep_vars(r, dims, skip=()):
     if r.floquet_max is not None:
         out["floquet_max"] = _var(dims, r.floquet_max, _NONDIM, "largest Floquet multiplier modulus")
         out["floquet_converged"] = _var(dims, r.floquet_converged, "", "Newton shooting converged")
-        if getattr(r, "floquet_seed", None) is not None:
+        if r.floquet_seed is not None:
             out["floquet_seed"] = _var(dims, r.floquet_seed, "",
                                        "index of the point whose orbit seeded this one's (-1: none)")
         out["floquet_bifurcation"] = _var(dims, _strings(r.floquet_bifurcation), "",
