@@ -17,7 +17,7 @@ from ._core import SolverError
 # integrate -> analysis (and regime maps) -> io, plotting -> report, cli.
 from .geometry import Gear, GearPair, paper_pair
 from .mesh import IsoStiffness, MeshStiffness, Stiffness, iso6336_stiffness, mesh_stiffness
-from .model import PARAMETERS, Adhesion, Drivetrain, GearSystem, Model
+from .model import PARAMETERS, Adhesion, Drivetrain, GearSystem, Model, TrainModel
 from .integrate import METHODS, IntegratorOptions, SimulationResult, simulate, simulate_system
 from .analysis import (REGIMES, Attractor, AttractorCensus, BasinsResult, BifurcationResult,
                        ContinuationResult, DynamicFactorResult, FloquetResult, LyapunovResult,
@@ -65,6 +65,7 @@ __all__ = [
     "METHODS",
     "MeshStiffness",
     "Model",
+    "TrainModel",
     "PARAMETERS",
     "RegimeMap",
     "SimulationResult",

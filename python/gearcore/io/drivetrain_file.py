@@ -174,11 +174,14 @@ def _add(t, name, where, r):
                 k = mesh_stiffness(pair, load=r["load"] or 0.0).mean
             if radii is None:
                 radii = (pair.pinion.base_radius, pair.gear.base_radius)
+            teeth = (pair.pinion.teeth, pair.gear.teeth)
+        else:
+            teeth = None
         if k is None or radii is None:
             raise ValueError("give stiffness and base_radii, or the two gears")
         t.add_mesh(*r["between"], stiffness=k, base_radii=radii, pressure_angle_deg=r["pressure_angle_deg"],
                    position_angle_deg=r["position_angle_deg"], side=r["side"], internal=r["internal"],
-                   damping=r["damping"])
+                   damping=r["damping"], teeth=teeth)
 
 
 def is_drivetrain_file(data):

@@ -7,7 +7,8 @@ from .drivetrain import Drivetrain, Modes
 from .labels import axis_label, parameter_units
 from .model import PARAMETERS, Model
 from .system import Adhesion, GearSystem
+from .train_model import TrainModel
 from .units import SIResponse, static_state
 
 __all__ = ["Adhesion", "Drivetrain", "GearSystem", "Modes", "Model", "PARAMETERS", "SIResponse", "axis_label", "parameter_units",
-           "static_state"]
+           "static_state", "TrainModel"]

@@ -31,6 +31,7 @@ import math
 import numpy as np
 
 from .._internal.validate import choice, real
+from .train_reduction import TrainBuilder, mesh_extras
 
 __all__ = ["Drivetrain", "Modes"]
 
@@ -56,6 +57,11 @@ class _Mesh:
     position_angle_deg: float
     side: int
     internal: bool
+    waveform: object = None      # the Stiffness (N/m) of the nonlinear model; None: constant
+    backlash: float = None       # half backlash (m); None: no dead zone
+    te_amplitude: float = 0.0    # m
+    phase: float = 0.0           # rad of the mesh's own cycle
+    teeth: tuple = None          # (Z_a, Z_b)
 
 
 @dataclasses.dataclass(frozen=True, repr=False)
@@ -116,7 +122,7 @@ class Modes:
         return body, elem
 
 
-class Drivetrain:
+class Drivetrain(TrainBuilder):
     """A planar lumped-parameter gear train, built element by element.
 
     Examples
@@ -142,6 +148,8 @@ class Drivetrain:
         self._bodies = {}
         self._springs = []   # (element name, gradient builder, stiffness, damping)
         self._meshes = []
+        self._loads = []
+        self._frames = {}    # body -> the body its bearing sits on (a planet's carrier)
 
     # -- building ---------------------------------------------------------------------------
 
@@ -235,6 +243,7 @@ class Drivetrain:
             self._body(on, "on")
             if on == body:
                 raise ValueError("on must be another body")
+            self._frames[body] = on
         r, ang = (real("at", v) for v in at) if isinstance(at, (tuple, list)) and len(at) == 2 else (None, None)
         if r is None:
             raise ValueError(f"at must be (radius, angle_deg), got {at!r}")
@@ -261,12 +270,18 @@ class Drivetrain:
 
             self._springs.append((f"{name} {axis}", grad, k, c))
 
-    def add_mesh(self, a, b, *, stiffness, base_radii, pressure_angle_deg=20.0, position_angle_deg=0.0,
-                 side=1, internal=False, damping=0.0):
+    def add_mesh(self, a, b, *, stiffness=None, base_radii=None, pressure_angle_deg=20.0, position_angle_deg=0.0,
+                 side=1, internal=False, damping=0.0, pair=None, load=None, backlash=None, te_amplitude=0.0,
+                 damping_ratio=None, phase=0.0, teeth=None):
         """A gear mesh between bodies ``a`` and ``b`` (``internal``: ``a`` the inner gear, ``b`` the
-        ring) with its mean ``stiffness`` (N/m) and ``damping`` (N s/m) along the line of action,
+        ring) with its ``stiffness`` (N/m: a number, or a :class:`gearcore.Stiffness` waveform whose
+        mean the modes use) and ``damping`` (N s/m) along the line of action,
         ``base_radii = (r_ba, r_bb)`` (m), the pressure angle and the position angle (deg) of the
         module docstring, and ``side`` (+1: the drive flank when ``a`` drives counter-clockwise).
+        For :meth:`model`: ``pair`` (a :class:`gearcore.GearPair`: the stiffness by the energy method
+        at ``load`` N, base radii and teeth from it), half ``backlash`` (m; None: permanent contact),
+        ``te_amplitude`` (m), ``damping_ratio`` (c = 2 zeta sqrt(k_mean m_e), instead of ``damping``),
+        ``phase`` (rad of the mesh cycle) and ``teeth = (Z_a, Z_b)``.
 
         Returns
         -------
@@ -287,7 +302,9 @@ class Drivetrain:
             self._body(n, w)
         if a == b:
             raise ValueError("b must be another body than a")
-        k = real("stiffness", stiffness, positive=True)
+        stiffness, base_radii, extras = mesh_extras(self, a, b, stiffness, base_radii, pair, load, backlash,
+                                                    te_amplitude, phase, teeth)
+        k = extras["waveform"].mean if extras["waveform"] is not None else real("stiffness", stiffness, positive=True)
         c = real("damping", damping, minimum=0.0)
         if not (isinstance(base_radii, (tuple, list)) and len(base_radii) == 2):
             raise ValueError(f"base_radii must be (r_b of a, r_b of b) in m, got {base_radii!r}")
@@ -296,7 +313,10 @@ class Drivetrain:
         psi = real("position_angle_deg", position_angle_deg)
         if side not in (1, -1):
             raise ValueError(f"side must be +1 or -1, got {side!r}")
-        m = _Mesh(a, b, k, c, (ra, rb), alpha, psi, int(side), bool(internal))
+        if damping_ratio is not None:
+            zeta = real("damping_ratio", damping_ratio, minimum=0.0)
+            c = 2.0 * zeta * math.sqrt(k * self._mesh_mass(a, b, ra, rb))
+        m = _Mesh(a, b, k, c, (ra, rb), alpha, psi, int(side), bool(internal), **extras)
         self._meshes.append(m)
         name = f"mesh {a}-{b}"
         self._springs.append((name, lambda idx, m=m: _mesh_gradient(m, idx), k, c))
@@ -428,6 +448,9 @@ class Drivetrain:
         with np.errstate(invalid="ignore", divide="ignore"):
             strain = {e: np.where(total > 0, v / np.where(total > 0, total, 1.0), 0.0) for e, v in strain.items()}
         return Modes(freqs, shapes, self.dofs, kin, strain)
+
+    def _mesh_gradients(self, idx, n):
+        return np.array([_dense(_mesh_gradient(m, idx), n) for m in self._meshes])
 
     def __repr__(self):
         return (f"Drivetrain({self.name!r}: {len(self._bodies)} bodies, {len(self._meshes)} meshes, "

@@ -1,0 +1,384 @@
+# A Drivetrain (SI, bodies and elements) reduced to the nondimensional TrainModel at a speed: the rigid
+# rotation taken out, the mesh deflections as coordinates, the loads, the transmission errors and the
+# common excitation period of all meshes (issue 29).
+"""The reduction of a :class:`gearcore.Drivetrain` to a :class:`gearcore.TrainModel`.
+
+With x the bodies' coordinates, G_m the gradient of mesh m's compression (drivetrain.py) and
+q_m = G_m x - e_m(t) its deflection, transmission error e_m included::
+
+    M x'' + C_s x' + K_s x + sum_m G_m^T F_m = F(t),    F_m = c_m q_m' + k_m(t) f(q_m)
+
+(C_s, K_s the shafts and bearings). The rigid-body modes N (null space of the matrices at the mean
+mesh stiffness; C N = 0 is required) decouple in coordinates x = N r + Phi z with N^T M Phi = 0 and
+G Phi = [I 0]: z holds the mesh compressions, then complement coordinates (body translations
+preferred, then rotations). With z = Q + E(t), E = (e_1, ..., e_p, 0, ...)::
+
+    Mz Q'' + Cz Q' + Kz Q + [I; 0] F = Phi^T F - Mz E'' - Cz E' - Kz E
+
+(Mz = Phi^T M Phi, ...). Lengths are scaled by the first mesh's half backlash b_1 and time by
+wn = sqrt(k_mean,1 / m_e,1), m_e,1 = 1 / sum(r_b^2 / I) over the first mesh's turning bodies. Speeds
+come from the rigid rotation: ``rpm`` is the speed of the first mesh's first body; a mesh's frequency
+is Z_a |w_a - w_frame| (w_frame the speed of the carrier either body sits on, else 0).
+"""
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+from .._internal.validate import choice, real
+from ..geometry.gear import GearPair
+from ..mesh.energy_method import mesh_stiffness
+from ..mesh.waveform import Stiffness
+from .adhesion import Adhesion
+from .system import MOTOR_LAWS
+from .train_model import TrainModel
+
+__all__ = ["TrainBuilder", "mesh_extras"]
+
+
+def mesh_extras(t, a, b, stiffness, base_radii, pair, load, backlash, te_amplitude, phase, teeth):
+    """Check add_mesh's nonlinear arguments: (stiffness, base_radii, fields of the mesh record)."""
+    waveform = None
+    if pair is not None:
+        if not isinstance(pair, GearPair):
+            raise ValueError(f"pair must be a gearcore.GearPair, got {type(pair).__name__}")
+        if stiffness is None:
+            load = pair.nominal_load if load is None else real("load", load, minimum=0.0)
+            stiffness = mesh_stiffness(pair, load=load).to_stiffness()
+        if base_radii is None:
+            base_radii = (pair.pinion.base_radius, pair.gear.base_radius)
+        if teeth is None:
+            teeth = (pair.pinion.teeth, pair.gear.teeth)
+    if stiffness is None:
+        raise ValueError("stiffness (N/m) is required, or a pair to compute it from")
+    if isinstance(stiffness, Stiffness):
+        if not stiffness.mean > 0:
+            raise ValueError("stiffness must have a positive mean")
+        waveform = stiffness
+    if base_radii is None:
+        raise ValueError("base_radii (m) is required, or a pair to take them from")
+    if backlash is not None:
+        backlash = real("backlash", backlash, positive=True)
+    te = real("te_amplitude", te_amplitude, minimum=0.0)
+    ph = real("phase", phase)
+    if teeth is not None:
+        if not (isinstance(teeth, (tuple, list)) and len(teeth) == 2 and all(
+                isinstance(z, int) and not isinstance(z, bool) and z >= 1 for z in teeth)):
+            raise ValueError(f"teeth must be two positive integers (Z_a, Z_b), got {teeth!r}")
+        teeth = tuple(teeth)
+    return stiffness, base_radii, dict(waveform=waveform, backlash=backlash, te_amplitude=te, phase=ph,
+                                       teeth=teeth)
+
+
+class TrainBuilder:
+    """The nonlinear half of :class:`gearcore.Drivetrain`: loads, the excitation and :meth:`model`."""
+
+    def _mesh_mass(self, a, b, ra, rb):
+        """m_e = 1 / sum(r_b^2 / I) over the mesh's turning bodies (kg)."""
+        s = sum(r * r / self._bodies[n].inertia for n, r in ((a, ra), (b, rb)) if "theta" in self._bodies[n].dofs)
+        if s == 0.0:    # two translating bodies: the mesh's own mass along its line
+            s = sum(1.0 / self._bodies[n].mass for n in (a, b))
+        return 1.0 / s
+
+    def add_load(self, body, *, torque=None, power=None, rated_speed_rpm=None, law="constant_power",
+                 base_speed_rpm=None, adhesion=None, harmonic_torque=0.0):
+        """A torque on ``body`` along the train's running direction (the rotation at which the first
+        mesh's first body turns counter-clockwise): ``torque`` (N m, negative brakes), or a motor of
+        ``power`` (W) following ``law`` ("constant_power" T = P / w, "constant_torque"
+        T = P / w_base, "traction": the lesser of the two; w the body's speed, ``base_speed_rpm``
+        its base speed, ``rated_speed_rpm`` the default base speed), or a wheel's ``adhesion`` braking
+        with W R mu(s); with none of them, the load that balances the others (steady running, at
+        most one). ``harmonic_torque`` (N m) adds T_h cos at the first mesh's frequency.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> import gearcore
+        >>> t = gearcore.presets.drivetrain("two_stage")
+        >>> t.add_load("motor", power=18.5e3, rated_speed_rpm=1480.0)
+        >>> t.add_load("machine")
+        """
+        b = self._body(body, "body")
+        if "theta" not in b.dofs:
+            raise ValueError(f"body: {body!r} does not turn (dofs lack theta)")
+        given = [v is not None for v in (torque, power, adhesion)]
+        if sum(given) > 1:
+            raise ValueError("give at most one of torque, power and adhesion")
+        spec = {"body": body, "kind": "balance", "harmonic": real("harmonic_torque", harmonic_torque)}
+        if torque is not None:
+            spec.update(kind="torque", torque=real("torque", torque))
+        elif power is not None:
+            choice("law", law, MOTOR_LAWS)
+            base = base_speed_rpm if base_speed_rpm is not None else rated_speed_rpm
+            if law != "constant_power" and base is None:
+                raise ValueError(f"base_speed_rpm (rpm) is required by law {law!r}")
+            spec.update(kind="power", power=real("power", power, minimum=0.0), law=law,
+                        base=None if base is None else real("base_speed_rpm", base, positive=True))
+        elif adhesion is not None:
+            if not isinstance(adhesion, Adhesion):
+                raise ValueError("adhesion must be a gearcore.Adhesion")
+            spec.update(kind="adhesion", torque=-adhesion.torque())
+        elif any(s["kind"] == "balance" for s in self._loads):
+            raise ValueError("body: only one load may balance the others (give torque, power or adhesion)")
+        self._loads.append(spec)
+
+    @classmethod
+    def from_system(cls, system):
+        """The one-pair drive ``system`` (a :class:`gearcore.GearSystem`) built with the builder: its
+        :meth:`model` gives the equations of ``system.model`` (pinion and gear on bearings along the
+        line of action for dof 3, rotations only for dof 1).
+
+        Returns
+        -------
+        gearcore.Drivetrain
+
+        Examples
+        --------
+        >>> import gearcore
+        >>> t = gearcore.Drivetrain.from_system(gearcore.presets.paper())
+        >>> t.dofs
+        ['pinion.y', 'pinion.theta', 'gear.y', 'gear.theta']
+        """
+        s = system
+        t = cls("one pair")
+        dofs = "y theta" if s.dof == 3 else "theta"
+        t.add_body("pinion", mass=s.m1, inertia=s.I1, dofs=dofs)
+        t.add_body("gear", mass=s.m2, inertia=s.I2, dofs=dofs)
+        if s.dof == 3:
+            t.add_bearing("pinion", ky=s.k1, cy=s.c1)
+            t.add_bearing("gear", ky=s.k2, cy=s.c2)
+        t.add_mesh("pinion", "gear", stiffness=s.mesh_stiffness, base_radii=(s.R1, s.R2), pressure_angle_deg=0.0,
+                   backlash=s.backlash, te_amplitude=s.te_amplitude, damping_ratio=s.mesh_damping_ratio,
+                   teeth=(s.Z1, s.Z2))
+        # A harmonic mesh force F is the torques F R1 driving the pinion and F R2 braking the gear.
+        h = s.harmonic_force
+        if s.motor_torque is not None:
+            t.add_load("pinion", torque=s.motor_torque, harmonic_torque=h * s.R1)
+        else:
+            t.add_load("pinion", power=s.motor_power, law=s.law, base_speed_rpm=s.base_speed_rpm,
+                       harmonic_torque=h * s.R1)
+        if s.load_torque is not None:
+            t.add_load("gear", torque=-s.load_torque, harmonic_torque=-h * s.R2)
+        elif s.adhesion is not None:
+            t.add_load("gear", adhesion=s.adhesion, harmonic_torque=-h * s.R2)
+        else:
+            t.add_load("gear", harmonic_torque=-h * s.R2)
+        return t
+
+    # -- the reduction -----------------------------------------------------------------------------
+    def _rigid(self, M, K):
+        d = np.sqrt(np.diag(M))
+        lam, V = np.linalg.eigh(0.5 * (K / np.outer(d, d) + (K / np.outer(d, d)).T))
+        zero = lam < 1e-9 * max(1.0, abs(lam).max())
+        return V[:, zero] / d[:, None]
+
+    def _speeds(self, N, idx):
+        """Running speed per unit speed of the first mesh's first body, per turning body."""
+        if not self._meshes:
+            raise ValueError("the drivetrain has no mesh (add_mesh first)")
+        if N.shape[1] != 1:
+            raise ValueError(f"the drivetrain has {N.shape[1]} rigid-body modes: model() needs exactly one "
+                             "(the train's rotation) to relate the speeds of its bodies")
+        ref = self._meshes[0].a
+        if (ref, "theta") not in idx or abs(N[idx[ref, "theta"], 0]) < 1e-12 * np.abs(N).max():
+            raise ValueError(f"body {ref!r} (the first mesh's) does not turn in the rigid rotation")
+        v = N[:, 0] / N[idx[ref, "theta"], 0]
+        return {name: v[idx[name, "theta"]] for name, bd in self._bodies.items() if "theta" in bd.dofs}, v
+
+    def excitation(self, rpm):
+        """The meshes' frequencies and their common period at ``rpm`` (the first mesh's first body).
+
+        Returns
+        -------
+        dict
+            ``mesh_frequencies`` (rad/s each), ``harmonics`` (mesh cycles per common period),
+            ``frequency`` (rad/s, 2 pi / period_s), ``period_s`` (s), ``mesh_periods`` (the period in
+            periods of the first mesh).
+
+        Examples
+        --------
+        >>> import gearcore
+        >>> gearcore.presets.drivetrain("two_stage").excitation(1480.0)["harmonics"]
+        [79, 19]
+        """
+        rpm = real("rpm", rpm, positive=True)
+        M, _, K = self.matrices()
+        idx, _ = self._index()
+        w, _ = self._speeds(self._rigid(M, K), idx)
+        w_ref = 2.0 * math.pi * rpm / 60.0
+        freqs = []
+        for i, m in enumerate(self._meshes):
+            if m.teeth is None:
+                raise ValueError(f"teeth: mesh {i} ({m.a}-{m.b}) needs its tooth counts (teeth= or pair=)")
+            frame = self._frames.get(m.a) or self._frames.get(m.b)
+            rel = w[m.a] - (w[frame] if frame in w else 0.0) if "theta" in self._bodies[m.a].dofs else None
+            if rel is None:
+                rel = w[m.b] - (w[frame] if frame in w else 0.0)
+                freqs.append(m.teeth[1] * abs(rel) * w_ref)
+            else:
+                freqs.append(m.teeth[0] * abs(rel) * w_ref)
+        if not freqs[0] > 0:
+            raise ValueError("the first mesh does not turn relative to its frame")
+        ratios = []
+        for i, f in enumerate(freqs):
+            r = Fraction(f / freqs[0]).limit_denominator(100000)
+            if r == 0 or abs(float(r) - f / freqs[0]) > 1e-9 * f / freqs[0]:
+                raise ValueError(f"teeth: mesh {i}'s frequency is not a ratio of small integers of the first's "
+                                 f"({f / freqs[0]!r}): the meshes have no common period")
+            ratios.append(r)
+        den = math.lcm(*(r.denominator for r in ratios))
+        h = [int(r * den) for r in ratios]
+        g = math.gcd(*h)
+        h = [v // g for v in h]
+        base = freqs[0] / h[0]
+        return {"mesh_frequencies": [float(f) for f in freqs], "harmonics": h, "frequency": float(base),
+                "period_s": float(2.0 * math.pi / base), "mesh_periods": h[0]}
+
+    def _coordinates(self, M, N, G, idx):
+        """Phi (n x (n - r)) with G Phi = [I 0], N^T M Phi = 0, and the complement's labels."""
+        n, p = M.shape[0], G.shape[0]
+        if np.linalg.matrix_rank(G, tol=1e-9 * np.abs(G).max()) < p:
+            raise ValueError("meshes: their deflections are dependent (a closed loop of meshes): the "
+                             "reduction needs one coordinate per mesh")
+        rows = [G, (M @ N).T]
+        names = list(self.dofs)
+        scale = np.abs(N).max() if N.size else 1.0
+        order = sorted(range(n), key=lambda j: (names[j].endswith("theta"),
+                                                bool(N.size and np.abs(N[j]).max() > 1e-9 * scale), j))
+        chosen = []
+        for j in order:
+            if p + len(chosen) + N.shape[1] == n:
+                break
+            e = np.zeros((1, n))
+            e[0, j] = 1.0
+            S = np.vstack(rows + [e])
+            if np.linalg.matrix_rank(S, tol=1e-9 * np.abs(S).max()) == S.shape[0]:
+                rows.append(e)
+                chosen.append(j)
+        S = np.vstack(rows[:1] + rows[2:] + rows[1:2])
+        rhs = np.zeros((n, n - N.shape[1]))
+        rhs[: n - N.shape[1]] = np.eye(n - N.shape[1])
+        return np.linalg.solve(S, rhs), [names[j] for j in chosen]
+
+    def model(self, rpm, **overrides):
+        """The nondimensional :class:`gearcore.TrainModel` at ``rpm`` (speed of the first mesh's
+        first body), module docstring; ``overrides`` replace TrainModel arguments.
+
+        Returns
+        -------
+        gearcore.TrainModel
+            Coordinates: the mesh deflections (units of the first mesh's half backlash), then the
+            complement; ``Omega`` the common excitation frequency over wn.
+
+        Examples
+        --------
+        >>> import gearcore
+        >>> t = gearcore.presets.drivetrain("two_stage")
+        >>> t.add_load("motor", power=18.5e3)
+        >>> t.add_load("machine")
+        >>> m = t.model(1480.0)
+        >>> m.n_meshes, m.labels[:2]
+        (2, ['mesh pinion1-gear1', 'mesh pinion2-gear2'])
+        """
+        rpm = real("rpm", rpm, positive=True)
+        M, C, K = self.matrices()
+        idx, n = self._index()
+        N = self._rigid(M, K)
+        if N.size and np.abs(C @ N).max() > 1e-9 * max(np.abs(C).max(), 1e-300) * np.abs(N).max():
+            raise ValueError("damping: C N != 0, the damping acts on the rigid-body motion (a shaft or "
+                             "bearing damper without its spring, or damping to ground of a free body)")
+        ex = self.excitation(rpm)
+        speeds, v = self._speeds(N, idx)
+        G = self._mesh_gradients(idx, n)
+        Ks, Cs = K.copy(), C.copy()
+        for m, g in zip(self._meshes, G):
+            Ks -= m.stiffness * np.outer(g, g)
+            Cs -= m.damping * np.outer(g, g)
+        Phi, rest = self._coordinates(M, N, G, idx)
+        Mz, Cz, Kz = (Phi.T @ X @ Phi for X in (M, Cs, Ks))
+        m1 = self._meshes[0]
+        b1 = m1.backlash if m1.backlash is not None else 1.0
+        k1 = m1.stiffness
+        me1 = self._mesh_mass(m1.a, m1.b, *m1.base_radii)
+        wn = math.sqrt(k1 / me1)
+        Minv = np.linalg.inv(Mz)
+        A = Minv @ Cz / wn
+        B = Minv @ Kz / wn ** 2
+        w_ref = 2.0 * math.pi * rpm / 60.0
+        F0, Fh = np.zeros(n), np.zeros(n)
+        balance = None
+        for ld in self._loads:
+            j = idx[ld["body"], "theta"]
+            s = math.copysign(1.0, v[j]) if v[j] != 0 else 1.0
+            if ld["kind"] == "balance":
+                balance = (j, s)
+            elif ld["kind"] == "power":
+                w = abs(speeds[ld["body"]]) * w_ref
+                wb = None if ld["base"] is None else 2.0 * math.pi * ld["base"] / 60.0
+                T = ld["power"] / (w if ld["law"] == "constant_power" else wb if ld["law"] == "constant_torque"
+                                   else max(w, wb))
+                F0[j] += s * T
+            else:
+                F0[j] += s * ld["torque"]
+            Fh[j] += s * ld["harmonic"]
+        if balance is not None:    # N^T F = 0: no acceleration of the rigid rotation
+            j, s = balance
+            F0[j] -= (v @ F0) / v[j]
+        f0 = Minv @ (Phi.T @ F0) / (b1 * wn ** 2)
+        h = ex["harmonics"]
+        forcing = {}
+
+        def add(order, part, power, vec):
+            f = forcing.setdefault(order, {"order": order, "cos": np.zeros((3, n - N.shape[1])),
+                                           "sin": np.zeros((3, n - N.shape[1]))})
+            f[part][power] += vec
+        if np.any(Fh):
+            add(h[0], "cos", 0, Minv @ (Phi.T @ Fh) / (b1 * wn ** 2))
+        meshes = []
+        for i, (m, k) in enumerate(zip(self._meshes, h)):
+            a = m.te_amplitude / b1
+            if a:
+                e = np.zeros(n - N.shape[1])
+                e[i] = a
+                # E = a cos(k W tau + phi): -E'' - A E' - B E, split by powers of Omega.
+                for part, c in (("cos", math.cos(m.phase)), ("sin", -math.sin(m.phase))):
+                    add(k, part, 2, k * k * c * e)
+                    add(k, part, 0, -c * (B @ e))
+                for part, c in (("cos", math.sin(m.phase)), ("sin", math.cos(m.phase))):
+                    add(k, part, 1, k * c * (A @ e))
+            wave = m.waveform.scaled(1.0 / k1) if m.waveform is not None else Stiffness.constant(m.stiffness / k1)
+            gain = Minv[:, i] * me1
+            meshes.append(dict(coordinate=i, stiffness=wave, damping=m.damping * wn / k1,
+                               half_backlash=(m.backlash or b1) / b1, backlash=m.backlash is not None,
+                               harmonic=k, phase=m.phase, gain=gain))
+        labels = [f"mesh {m.a}-{m.b}" for m in self._meshes] + rest
+        kw = dict(A=A, B=B, f0=f0, Omega=ex["frequency"] / wn, meshes=meshes,
+                  forcing=[forcing[k] for k in sorted(forcing)], labels=labels)
+        kw.update(overrides)
+        return TrainModel(**kw)
+
+    def scales(self, rpm=None):
+        """Units of the nondimensional quantities of :meth:`model` (as GearSystem.scales).
+
+        Returns
+        -------
+        dict
+            ``time`` 1/wn (s), ``frequency`` wn (rad/s), ``length`` b_1 (m), ``velocity`` b_1 wn
+            (m/s), ``force`` b_1 k_mean,1 (N), ``stiffness`` k_mean,1 (N/m), ``mass`` m_e,1 (kg).
+
+        Examples
+        --------
+        >>> import gearcore
+        >>> gearcore.presets.drivetrain("two_stage").scales()["length"]
+        1.0
+        """
+        m1 = self._meshes[0]
+        b1 = m1.backlash if m1.backlash is not None else 1.0
+        me1 = self._mesh_mass(m1.a, m1.b, *m1.base_radii)
+        wn = math.sqrt(m1.stiffness / me1)
+        return {"time": 1.0 / wn, "frequency": wn, "length": b1, "velocity": b1 * wn,
+                "force": b1 * m1.stiffness, "stiffness": m1.stiffness, "mass": me1}
