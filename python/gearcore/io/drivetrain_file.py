@@ -60,6 +60,8 @@ DRIVETRAIN_SCHEMA = {
         "side": ("int", 1, "+1: the drive flank when the first body drives counter-clockwise, -1 clockwise"),
         "internal": ("bool", False, "an internal (ring) mesh"),
         "damping": ("number", 0.0, "mesh damping along the line of action (N s/m)"),
+        "teeth": ("pair", None, "tooth counts of the two gears, for the mesh frequency of Drivetrain.model "
+                                "(none: from the gears)"),
     },
 }
 _ARRAYS = ("body", "shaft", "bearing", "mesh")
@@ -177,6 +179,10 @@ def _add(t, name, where, r):
             teeth = (pair.pinion.teeth, pair.gear.teeth)
         else:
             teeth = None
+        if r["teeth"] is not None:
+            if not all(float(z).is_integer() and z >= 1 for z in r["teeth"]):
+                raise ValueError(f"teeth: must be two positive integers, got {list(r['teeth'])}")
+            teeth = tuple(int(z) for z in r["teeth"])
         if k is None or radii is None:
             raise ValueError("give stiffness and base_radii, or the two gears")
         t.add_mesh(*r["between"], stiffness=k, base_radii=radii, pressure_angle_deg=r["pressure_angle_deg"],

@@ -149,6 +149,7 @@ class Drivetrain(TrainBuilder):
         self._springs = []   # (element name, gradient builder, stiffness, damping)
         self._meshes = []
         self._loads = []
+        self._shafts = []    # (a, b): equal running speeds where no rigid-body mode gives them
         self._frames = {}    # body -> the body its bearing sits on (a planet's carrier)
 
     # -- building ---------------------------------------------------------------------------
@@ -215,6 +216,7 @@ class Drivetrain(TrainBuilder):
                 raise ValueError(f"{w}: body {n!r} does not turn (dofs lack theta)")
         k = real("stiffness", stiffness, positive=True)
         c = real("damping", damping, minimum=0.0)
+        self._shafts.append((a, b))
         self._springs.append((f"shaft {a}-{b}", lambda idx: {idx[a, "theta"]: 1.0, idx[b, "theta"]: -1.0},
                               k, c))
 

@@ -180,14 +180,40 @@ class TrainBuilder:
         """Running speed per unit speed of the first mesh's first body, per turning body."""
         if not self._meshes:
             raise ValueError("the drivetrain has no mesh (add_mesh first)")
-        if N.shape[1] != 1:
-            raise ValueError(f"the drivetrain has {N.shape[1]} rigid-body modes: model() needs exactly one "
+        if N.shape[1] > 1:
+            raise ValueError(f"the drivetrain has {N.shape[1]} rigid-body modes: model() needs at most one "
                              "(the train's rotation) to relate the speeds of its bodies")
         ref = self._meshes[0].a
+        if N.shape[1] == 0:
+            return self._gear_speeds(ref, idx)
         if (ref, "theta") not in idx or abs(N[idx[ref, "theta"], 0]) < 1e-12 * np.abs(N).max():
             raise ValueError(f"body {ref!r} (the first mesh's) does not turn in the rigid rotation")
         v = N[:, 0] / N[idx[ref, "theta"], 0]
         return {name: v[idx[name, "theta"]] for name, bd in self._bodies.items() if "theta" in bd.dofs}, v
+
+    def _gear_speeds(self, ref, idx):
+        """Speeds from the tooth counts (fixed axes: a train held to the ground has no rigid rotation;
+        an external mesh turns the bodies' thetas oppositely, an internal one alike), shafts equal."""
+        if self._frames:
+            raise ValueError("a train on carriers needs its rigid rotation (a body free to turn) for its speeds")
+        w, todo = {ref: 1.0}, [ref]
+        while todo:
+            a = todo.pop()
+            links = [(y, 1.0) for x, y in self._shafts if x == a] + [(x, 1.0) for x, y in self._shafts if y == a]
+            for m in self._meshes:
+                if m.teeth is None or a not in (m.a, m.b) or "theta" not in self._bodies[m.a].dofs \
+                        or "theta" not in self._bodies[m.b].dofs:
+                    continue
+                r = m.teeth[0] / m.teeth[1] if a == m.a else m.teeth[1] / m.teeth[0]
+                links.append((m.b if a == m.a else m.a, r if m.internal else -r))
+            for b, r in links:
+                if b not in w:
+                    w[b] = w[a] * r
+                    todo.append(b)
+        v = np.zeros(len(idx))
+        for name, s in w.items():
+            v[idx[name, "theta"]] = s
+        return w, v
 
     def excitation(self, rpm):
         """The meshes' frequencies and their common period at ``rpm`` (the first mesh's first body).
@@ -215,7 +241,9 @@ class TrainBuilder:
             if m.teeth is None:
                 raise ValueError(f"teeth: mesh {i} ({m.a}-{m.b}) needs its tooth counts (teeth= or pair=)")
             frame = self._frames.get(m.a) or self._frames.get(m.b)
-            rel = w[m.a] - (w[frame] if frame in w else 0.0) if "theta" in self._bodies[m.a].dofs else None
+            if m.a not in w and m.b not in w:
+                raise ValueError(f"teeth: mesh {i} ({m.a}-{m.b}) is not linked to the first mesh by teeth and shafts")
+            rel = w[m.a] - (w[frame] if frame in w else 0.0) if m.a in w else None
             if rel is None:
                 rel = w[m.b] - (w[frame] if frame in w else 0.0)
                 freqs.append(m.teeth[1] * abs(rel) * w_ref)
