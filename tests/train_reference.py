@@ -44,11 +44,11 @@ def rhs_at(model, tau, y):
 
 
 def simulate(model, y0, periods, samples_per_period=1, rtol=1e-11, atol=1e-12):
-    """Integrate ``periods`` excitation periods from ``y0`` with scipy's DOP853 (max step a small
-    fraction of the period so the dead-zone corners and stiffness jumps are resolved); returns the
-    states at the sample times (periods * samples_per_period + 1, 2 n)."""
+    """Integrate ``periods`` excitation periods from ``y0`` with scipy's DOP853 (no events: accurate
+    for smooth stiffness waveforms and orbits that stay on one contact branch); returns the states at
+    the sample times (periods * samples_per_period + 1, 2 n)."""
     T = model.period
     t_eval = np.linspace(0.0, periods * T, periods * samples_per_period + 1)
     sol = solve_ivp(lambda t, y: rhs_at(model, t, y), (0.0, periods * T), np.asarray(y0, float),
-                    method="DOP853", t_eval=t_eval, rtol=rtol, atol=atol, max_step=T / 200)
+                    method="DOP853", t_eval=t_eval, rtol=rtol, atol=atol)
     return sol.y.T

@@ -19,9 +19,8 @@ import numpy as np
 from .._internal.validate import choice, integer, real
 from .._internal.memory import check_request
 from .floquet import floquet
-from ..model.model import Model
+from ..model.kinds import resolve
 from ..integrate.simulate import METHODS, simulate
-from ..model.system import GearSystem
 
 from .attractor_result import Attractor, AttractorCensus
 from .attractor_census import _box, _census, _default_box, _integrator, _static_state
@@ -34,17 +33,7 @@ __all__ = ["Attractor", "AttractorCensus", "attractors"]
 
 
 def _model_of(model_or_system, rpm):
-    if isinstance(model_or_system, Model):
-        if rpm is not None:
-            raise ValueError("rpm applies to a GearSystem only")
-        return model_or_system
-    if isinstance(model_or_system, GearSystem):
-        if rpm is None:
-            raise ValueError("rpm (the pinion speed) is required for a GearSystem")
-        rpm = real("rpm", rpm, positive=True)
-        return model_or_system.model(rpm)
-    raise ValueError("model_or_system must be a gearcore.Model or a gearcore.GearSystem, got "
-                     f"{type(model_or_system).__name__}")
+    return resolve(model_or_system, rpm, name="model_or_system")
 
 
 def _options(transient, samples, max_period, period_tol, lyapunov_periods, match_tol, threads,

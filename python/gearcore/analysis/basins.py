@@ -9,6 +9,7 @@ import numpy as np
 from .._internal.result import ResultMixin
 from .._internal.memory import check_request
 from .._internal.validate import integer, real
+from ..model.kinds import mesh_index
 from .attractor_census import _census, _clouds_overlap, _orbit_distance, _static_state
 from .attractor_result import Attractor, AttractorCensus
 from .attractors import _model_of, _options
@@ -161,8 +162,9 @@ def basins(model_or_system, *, rpm=None, w3=(-2.0, 4.0, 41), dw3=(-2.0, 2.0, 41)
     base = _static_state(model, o)
     X, V = np.meshgrid(xs, vs)
     grid = np.tile(base, (X.size, 1))
-    grid[:, -2] = X.ravel()
-    grid[:, -1] = V.ravel()
+    i = mesh_index(model)   # the grid spans the (first) mesh deflection and its velocity
+    grid[:, i] = X.ravel()
+    grid[:, i + 1] = V.ravel()
     settings = dict(rpm=rpm, w3=tuple(w3), dw3=tuple(dw3), reference=reference is not None, **o)
     box = np.column_stack([grid.min(axis=0), grid.max(axis=0)])
     census = _census(model, grid, ["given"] * len(grid), box, o, settings)

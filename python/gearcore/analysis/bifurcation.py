@@ -8,6 +8,7 @@ import numpy as np
 
 from .._internal.result import ResultMixin
 from .._internal.validate import choice, integer, vector
+from ..model.kinds import mesh_index
 from ..model.modal import settle_transient
 from .classify import REFINE_FACTOR, refine_lyapunov
 from .sweep import (REGIMES, STARTS, STATUS, _settings, check_sweep, model_builder, run_sweep,
@@ -180,6 +181,11 @@ class BifurcationResult(ResultMixin):
         """
         dim = self.poincare.shape[2]
         names = ["w3", "w3'"] if dim == 2 else ["w1", "w1'", "w2", "w2'", "w3", "w3'"]
+        m = self.models[0] if self.models else None
+        if hasattr(m, "state_labels"):   # a train: its coordinates' names; "w3" the first mesh
+            names = m.state_labels
+            if coord in ("w3", "w3'"):
+                return mesh_index(m) + (coord == "w3'")
         if coord not in names:
             raise ValueError(f"coord must be one of {names}, got {coord!r}")
         return names.index(coord)

@@ -12,6 +12,7 @@ from .continuation_result import ContinuationResult, SpecialPoint
 from .floquet import stroboscopic_map
 from ..integrate.simulate import simulate
 from ..integrate.errors import solver_error
+from ..model.kinds import mesh_index
 
 
 # ---------------------------------------------------------------------------------------------
@@ -112,7 +113,7 @@ def _w3_extrema(model, x, n, spp, integ):
                  atol=integ["atol"], method=integ["method"], bound=integ["bound"])
     if not r.success:
         raise solver_error(r.message)
-    i = model.dim - 2
+    i = mesh_index(model)
     t = np.append(r.t, n * model.period)
     y = np.vstack([r.y, r.y_final])
     w, v = y[:, i], y[:, i + 1]

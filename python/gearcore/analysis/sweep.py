@@ -15,6 +15,9 @@ from ..model.model import PARAMETERS, Model
 from ..integrate.options import SWEEP_METHOD, IntegratorOptions, integrator_options
 from .._internal.progress import progress_callback
 from ..model.system import GearSystem
+from ..model.drivetrain import Drivetrain
+from ..model.kinds import speed_parameter
+from ..model.train_model import TrainModel
 
 __all__ = ["REGIMES", "STATUS", "STARTS", "SweepSettings", "model_builder", "run_sweep", "sweep_settings",
            "sweep_settings_of"]
@@ -205,6 +208,14 @@ def model_builder(base, param, rpm):
             raise ValueError(f"param must be one of the model parameters {', '.join(PARAMETERS)}, "
                              f"got {param!r}")
         return lambda v: base.replace(**{param: v})
+    if isinstance(base, (TrainModel, Drivetrain)):
+        # A train's one swept parameter is its speed: Omega of the model, rpm of the drivetrain.
+        want = speed_parameter(base)
+        if param != want:
+            raise ValueError(f"param must be {want!r} for a {type(base).__name__}, got {param!r}")
+        if rpm is not None:
+            raise ValueError(f"rpm must not be given when sweeping param={param!r}")
+        return (lambda v: base.replace(Omega=v)) if want == "Omega" else (lambda v: base.model(v))
     if isinstance(base, GearSystem):
         fields = {f.name for f in dataclasses.fields(GearSystem)} - {"pair", "motor_law", "adhesion",
                                                                      "mesh_stiffness"}
@@ -239,5 +250,5 @@ def model_builder(base, param, rpm):
             return build
         raise ValueError(f"param must be 'rpm', 'K', a numeric GearSystem field or a model parameter "
                          f"({', '.join(PARAMETERS)}), got {param!r}")
-    raise ValueError("model_or_system must be a gearcore.Model or a gearcore.GearSystem, got "
+    raise ValueError("model_or_system must be a gearcore.Model, TrainModel, GearSystem or Drivetrain, got "
                      f"{type(base).__name__}")

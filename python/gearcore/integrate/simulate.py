@@ -12,6 +12,7 @@ from .. import _core
 from .._internal.result import ResultMixin
 from .._internal.memory import check_request
 from .._internal.validate import integer, real, vector
+from ..model.kinds import SYSTEMS, mesh_index, resolve
 from ..model.model import Model
 from ..model.modal import settle_transient
 from ..model.system import GearSystem
@@ -103,7 +104,7 @@ class SimulationResult(ResultMixin):
     @property
     def w3(self):
         """Dynamic transmission error w3 at each sample."""
-        return self.y[:, self.y.shape[1] - 2]
+        return self.y[:, mesh_index(self.model)]
 
 
 def as_model(model, rpm=None):
@@ -123,11 +124,8 @@ def as_model(model, rpm=None):
             raise ValueError(f"rpm = {rpm:g} gives a base-circle speed of {speed:.3g} m/s, beyond any gear "
                              "(below 40 m/s usual for spur gears, 500 at most)")
         return model.model(rpm)
-    if not isinstance(model, Model):
-        raise ValueError(f"model must be a gearcore.Model or GearSystem, got {type(model).__name__}")
-    if rpm is not None:
-        raise ValueError("rpm is for a GearSystem; a Model has its speed in Omega (use model.replace(Omega=...))")
-    return model
+    # A Drivetrain at rpm, a TrainModel or a Model as it is (gearcore.model.kinds).
+    return resolve(model, rpm)
 
 
 def simulate(model, *, rpm=None, transient=200, periods=100, samples_per_period=32, y0=None, rtol=None,
@@ -203,7 +201,7 @@ def simulate(model, *, rpm=None, transient=200, periods=100, samples_per_period=
     >>> r.success, r.poincare.shape
     (True, (8, 2))
     """
-    system = model if isinstance(model, GearSystem) else None
+    system = model if isinstance(model, SYSTEMS) else None
     model = as_model(model, rpm)
     if isinstance(transient, str) and transient == "auto":
         transient = settle_transient(model)

@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 
+from .kinds import mesh_index
 from .units import static_state
 
 __all__ = ["DEFAULTS", "harmonics_for", "modes", "samples_per_period_for", "settle_transient", "still_settling"]
@@ -48,6 +49,16 @@ def modes(model):
     >>> round(float(f[0]), 4), round(float(d[0]), 4)  # sqrt(1 - 0.05^2), c33 / 2
     (0.9987, 0.05)
     """
+    if hasattr(model, "linear_matrices"):   # a TrainModel: its mean-stiffness matrices
+        A, B = model.linear_matrices()
+        n = model.n
+        J = np.zeros((2 * n, 2 * n))
+        J[0::2, 1::2] = np.eye(n)
+        J[1::2, 0::2], J[1::2, 1::2] = -B, -A
+        lam = np.linalg.eigvals(J)
+        lam = lam[lam.imag >= 0]
+        order = np.argsort(-np.abs(lam.imag))
+        return np.abs(lam.imag[order]), -lam.real[order]
     y = static_state(model)
     dim = y.size
     T = 2.0 * math.pi / model.Omega
@@ -150,7 +161,7 @@ def still_settling(result, blocks=8):
     p = np.asarray(result.poincare)
     if p.shape[0] < 2 * blocks:
         return ""
-    w = p[:, p.shape[1] - 2]
+    w = p[:, mesh_index(result.model) if getattr(result, "model", None) is not None else p.shape[1] - 2]
     spread = np.array([np.ptp(b) for b in np.array_split(w, blocks)])
     # Below the integrator's accuracy a converged orbit's points scatter by round-off that may
     # shrink too: not settling.

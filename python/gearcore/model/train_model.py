@@ -300,6 +300,54 @@ class TrainModel:
             raise ValueError(f"y must have {self.dim} entries, got shape {y.shape}")
         return np.asarray(self._core.rhs_at(float(tau), y.tolist()))
 
+    def rhs(self, tau, y, mode=None):
+        """:meth:`rhs_at` (the branches always come from the state; ``mode`` must be None), for the
+        code written for :class:`gearcore.Model`.
+
+        Returns
+        -------
+        ndarray
+
+        Examples
+        --------
+        >>> import gearcore
+        >>> m = gearcore.TrainModel(A=[[0.0]], B=[[0.0]], meshes=[dict(coordinate=0, gain=[1.0])])
+        >>> m.rhs(0.0, [1.5, 0.0]).shape       # doctest: +SKIP
+        (2,)
+        """
+        if mode is not None:
+            raise ValueError("mode: a TrainModel decides each mesh's contact branch from the state")
+        return self.rhs_at(tau, y)
+
+    def static_state(self):
+        """The rest state with every mesh in contact at its mean stiffness and the constant forcing
+        only: B_eff q = f0 + sum_m s_m gain_m kmean_m beta_m (beta_m 0 without backlash; s_m the sign
+        of the mesh's deflection under the load without backlash: its loaded flank), velocities 0.
+
+        Returns
+        -------
+        ndarray (2 n,)
+
+        Examples
+        --------
+        >>> import gearcore
+        >>> m = gearcore.TrainModel(A=[[0.0]], B=[[0.0]], f0=[0.2], meshes=[dict(coordinate=0, gain=[1.0])])
+        >>> m.static_state().tolist()
+        [1.2, 0.0]
+        """
+        _, B = self.linear_matrices()
+        # Each mesh in contact on the flank its mean load presses: the sign of its deflection without
+        # backlash (a reversed stage of a train runs on the back flank, q < -beta).
+        q = np.linalg.solve(B, self._f0)
+        rhs = np.array(self._f0)
+        for m in self._meshes:
+            if m["backlash"]:
+                side = -1.0 if q[m["coordinate"]] < 0 else 1.0
+                rhs += side * m["gain"] * m["stiffness"].mean * m["half_backlash"]
+        y = np.zeros(self.dim)
+        y[0::2] = np.linalg.solve(B, rhs)
+        return y
+
     # -- copies, comparison, serialisation -------------------------------------------------------
     def _kwargs(self):
         return dict(A=self._A, B=self._B, f0=self._f0, Omega=self._Omega, labels=list(self._labels),

@@ -29,6 +29,8 @@ def static_state(model):
     >>> static_state(gearcore.Model(dof=1, Pm=0.2)).tolist()
     [1.2, 0.0]
     """
+    if hasattr(model, "static_state"):   # a TrainModel
+        return model.static_state()
     kmean = model.stiffness.mean
     w3 = model.Pm / kmean + (1.0 if model.backlash else 0.0)
     if model.dof == 1:

@@ -1,0 +1,166 @@
+# Every analysis on gear trains (issue 29): a two-mesh reducer and a planetary stage through the
+# builder. Exact invariants (the Lyapunov spectrum's sum is the Jacobian's constant trace, the Floquet
+# multipliers' product exp(trace x period)), the core's response against the numpy reference, the paper
+# preset through the builder against GearSystem's sweep, and the sweeps, continuation, census and basins.
+import math
+
+import numpy as np
+import pytest
+
+import gearcore
+import train_reference
+
+pytestmark = pytest.mark.skipif(not hasattr(gearcore._core, "TrainParams"),
+                                reason="the core has no general train model")
+
+
+def two_mesh(te=6e-6):
+    """motor - pinion1 | gear1 - pinion2 | gear2 - load: 20/40 and 20/30 teeth, harmonics (2, 1)."""
+    t = gearcore.Drivetrain("two-mesh")
+    t.add_body("motor", inertia=0.05)
+    t.add_body("pinion1", mass=2.0, inertia=1e-3, dofs="y theta")
+    t.add_body("gear1", mass=6.0, inertia=8e-3, dofs="y theta")
+    t.add_body("pinion2", mass=2.0, inertia=1e-3, dofs="y theta")
+    t.add_body("gear2", mass=4.0, inertia=3e-3, dofs="y theta")
+    t.add_body("load", inertia=0.2)
+    t.add_shaft("motor", "pinion1", stiffness=2e5, damping=5.0)
+    t.add_shaft("gear1", "pinion2", stiffness=4e5, damping=5.0)
+    t.add_shaft("gear2", "load", stiffness=6e5, damping=5.0)
+    for body, k in (("pinion1", 3e8), ("gear1", 5e8), ("pinion2", 4e8), ("gear2", 5e8)):
+        t.add_bearing(body, ky=k, cy=400.0)
+    k1 = gearcore.Stiffness.rectangular(1.6, 4.4e8, 3.0e8)
+    k2 = gearcore.Stiffness.rectangular(1.5, 5.2e8, 3.4e8)
+    t.add_mesh("pinion1", "gear1", stiffness=k1, base_radii=(0.02, 0.04), pressure_angle_deg=0.0, teeth=(20, 40),
+               backlash=30e-6, te_amplitude=te, damping_ratio=0.03)
+    t.add_mesh("pinion2", "gear2", stiffness=k2, base_radii=(0.03, 0.045), pressure_angle_deg=0.0, side=-1,
+               teeth=(20, 30), backlash=40e-6, te_amplitude=te, damping_ratio=0.03, phase=0.5)
+    t.add_load("motor", power=20e3, law="constant_torque", base_speed_rpm=1500.0)
+    t.add_load("load")
+    return t
+
+
+def torsional():
+    """pinion | compound gear1+pinion2 | gear2, rotations only: 2 mesh coordinates (state dim 4)."""
+    t = gearcore.Drivetrain("torsional two-mesh")
+    t.add_body("pinion", inertia=1e-3)
+    t.add_body("compound", inertia=1e-2)
+    t.add_body("gear", inertia=4e-2)
+    t.add_mesh("pinion", "compound", stiffness=gearcore.Stiffness.rectangular(1.6, 4.4e8, 3.0e8), base_radii=(0.02, 0.04),
+               teeth=(20, 40), backlash=30e-6, te_amplitude=8e-6, damping_ratio=0.03)
+    t.add_mesh("compound", "gear", stiffness=gearcore.Stiffness.rectangular(1.5, 5.2e8, 3.4e8), base_radii=(0.03, 0.045),
+               teeth=(30, 45), backlash=40e-6, te_amplitude=5e-6, damping_ratio=0.04, phase=0.5)
+    t.add_load("pinion", torque=40.0)
+    t.add_load("gear")
+    return t
+
+
+def _run(f, *args, **kw):
+    """The analysis, or a skip where this build of the core limits the state's size."""
+    try:
+        return f(*args, **kw)
+    except ValueError as e:
+        if "state dimension above" in str(e):
+            pytest.skip(f"this core: {e}")
+        raise
+
+
+def planetary():
+    """The Lin & Parker stage with mesh stiffness variation, backlash, TE and a torque through it."""
+    t = gearcore.presets.drivetrain("planetary")
+    for i, m in enumerate(t._meshes):
+        t._meshes[i] = type(m)(**{**m.__dict__, "waveform": gearcore.Stiffness.rectangular(1.6, 5.6e8, 4.1e8),
+                                  "backlash": 20e-6, "te_amplitude": 3e-6, "phase": 0.4 * i,
+                                  "damping": 2 * 0.03 * math.sqrt(5e8 * 0.2)})
+    t.add_load("sun", torque=60.0)
+    t.add_load("carrier")
+    return t
+
+
+@pytest.fixture(scope="module")
+def trains():
+    return {"two_mesh": (two_mesh(), 1200.0), "planetary": (planetary(), 2000.0), "torsional": (torsional(), 1500.0)}
+
+
+def test_excitation_periods(trains):
+    ex = trains["two_mesh"][0].excitation(1200.0)
+    assert ex["harmonics"] == [2, 1] and ex["mesh_periods"] == 2
+    assert ex["period_s"] == pytest.approx(2 * math.pi * 2 / (20 * 1200 * math.pi / 30), rel=1e-14)
+    assert trains["planetary"][0].excitation(2000.0)["harmonics"] == [1] * 6
+
+
+def test_response_matches_the_numpy_reference(trains):
+    """Smooth waveforms, no TE and a start that keeps both meshes in contact (the reversed second
+    stage on its back flank): scipy's DOP853 on the numpy rhs is then accurate to its tolerance (it
+    has no events for the dead zone or stiffness jumps)."""
+    t, rpm = trains["two_mesh"]
+    m = t.model(rpm)
+    meshes = m.meshes
+    for mm, c in zip(meshes, (0.12, 0.08)):
+        mm["stiffness"] = gearcore.Stiffness.fourier(mm["stiffness"].mean, cos=[c], sin=[0.05])
+    m = m.replace(meshes=meshes, forcing=[])       # no TE: the static start stays in contact
+    y0 = m.static_state()
+    y0[1::2] += 0.005
+    r = gearcore.simulate(m, transient=0, periods=2, samples_per_period=4, y0=y0, rtol=1e-12, atol=1e-13)
+    ref = train_reference.simulate(m, y0, 2, 4, rtol=1e-12, atol=1e-13)
+    assert (ref[:, 0] > 1.0).all() and (ref[:, 2] < -meshes[1]["half_backlash"]).all()   # in contact
+    np.testing.assert_allclose(r.y, ref[:-1], rtol=0, atol=1e-9 * np.abs(ref).max())
+    assert r.w3.tolist() == r.y[:, 0].tolist()
+
+
+# The core's Lyapunov spectrum of a model with n >= 2 coordinates does not yet sum to the trace
+# (its Floquet multipliers do give exp(trace x period)): strict, so the mark goes when it is fixed.
+_LYAP_CORE = pytest.mark.xfail(strict=True, reason="core: Lyapunov tangent of trains with n >= 2")
+
+
+@pytest.mark.parametrize("name", [pytest.param("torsional", marks=_LYAP_CORE), "two_mesh", "planetary"])
+def test_lyapunov_sum_is_the_mean_trace(trains, name):
+    t, rpm = trains[name]
+    m = t.model(rpm)
+    spec = _run(gearcore.lyapunov, t, rpm=rpm, transient=10, periods=30)
+    assert spec.exponents.size == m.dim
+    assert abs(spec.exponents.sum() - m.jacobian_trace) < 1e-6 * abs(m.jacobian_trace)
+
+
+@pytest.mark.parametrize("name", ["torsional", "two_mesh"])
+def test_floquet_product_is_exp_trace_times_period(trains, name):
+    t, rpm = trains[name]
+    m = t.model(rpm)
+    f = _run(gearcore.floquet, m, transient=300)
+    assert f.converged
+    assert abs(np.prod(f.multipliers).real / math.exp(m.jacobian_trace * m.period) - 1.0) < 1e-6
+
+
+def test_sweeps_run_on_trains(trains):
+    t, rpm = trains["two_mesh"]
+    a = gearcore.bifurcation(t, "rpm", [900.0, 1200.0], transient=100, samples=32)
+    m = t.model(rpm)
+    b = gearcore.bifurcation(m, "Omega", [m.Omega], transient=100, samples=32)
+    assert a.poincare.shape == (2, 32, m.dim) and b.poincare.shape == (1, 32, m.dim)
+    assert a.coordinate("w3") == 0 and a.coordinate("pinion1.y") == 4
+    with pytest.raises(ValueError, match="param must be 'rpm'"):
+        gearcore.bifurcation(t, "Omega", [1.0])
+    with pytest.raises(ValueError, match="param must be 'Omega'"):
+        gearcore.bifurcation(m, "Pm", [1.0])
+
+
+def test_paper_through_the_builder_sweeps_as_gearsystem():
+    s = gearcore.presets.paper()
+    t = gearcore.Drivetrain.from_system(s)
+    rpms = [1100.0, 1700.0]
+    perm, inv = [4, 5, 0, 1, 2, 3], [2, 3, 4, 5, 0, 1]
+    y0 = gearcore.model.static_state(s.model(1500.0))
+    kw = dict(transient=1500, samples=32, method="dop853")
+    a = gearcore.bifurcation(t, "rpm", rpms, y0=y0[perm], **kw)
+    b = gearcore.bifurcation(s, "rpm", rpms, y0=y0, **kw)
+    periodic = (b.period > 0) & (a.period == b.period)
+    assert periodic.all()
+    np.testing.assert_allclose(a.poincare[:, :, inv], b.poincare, rtol=0, atol=1e-10)
+
+
+def test_census_and_basins_on_a_train(trains):
+    t, rpm = trains["two_mesh"]
+    c = gearcore.attractors(t, rpm=rpm, starts=2, transient=100, samples=32, lyapunov_periods=20)
+    assert len(c.attractors) >= 1
+    b = gearcore.basins(t, rpm=rpm, w3=(0.5, 2.5, 2), dw3=(-0.5, 0.5, 1), transient=100, samples=32,
+                        lyapunov_periods=20)
+    assert b.labels.size == 2
