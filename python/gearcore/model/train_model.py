@@ -292,7 +292,7 @@ class TrainModel:
         --------
         >>> import gearcore
         >>> m = gearcore.TrainModel(A=[[0.0]], B=[[0.0]], meshes=[dict(coordinate=0, gain=[1.0])])
-        >>> m.rhs_at(0.0, [1.5, 0.0]).shape       # doctest: +SKIP
+        >>> m.rhs_at(0.0, [1.5, 0.0]).shape
         (2,)
         """
         y = np.asarray(y, dtype=float)
@@ -312,7 +312,7 @@ class TrainModel:
         --------
         >>> import gearcore
         >>> m = gearcore.TrainModel(A=[[0.0]], B=[[0.0]], meshes=[dict(coordinate=0, gain=[1.0])])
-        >>> m.rhs(0.0, [1.5, 0.0]).shape       # doctest: +SKIP
+        >>> m.rhs(0.0, [1.5, 0.0]).shape
         (2,)
         """
         if mode is not None:
