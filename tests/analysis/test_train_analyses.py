@@ -164,3 +164,16 @@ def test_census_and_basins_on_a_train(trains):
     b = gearcore.basins(t, rpm=rpm, w3=(0.5, 2.5, 2), dw3=(-0.5, 0.5, 1), transient=100, samples=32,
                         lyapunov_periods=20)
     assert b.labels.size == 2
+
+
+def test_continuation_on_a_train(trains):
+    """Along the branch (in rpm of the drivetrain) each multipliers' product is exp(trace x period)
+    at that point's speed and each state returns to itself after one period."""
+    t, _ = trains["torsional"]
+    r = _run(gearcore.continuation, t, "rpm", 1500.0, 1600.0, max_steps=8, extrema=False)
+    assert r.values.size >= 5 and r.values.max() > 1500.0
+    for rpm, mu, x in zip(r.values, r.multipliers, r.states):
+        m = t.model(float(rpm))
+        assert abs(np.prod(mu).real / math.exp(m.jacobian_trace * m.period) - 1.0) < 1e-6
+        y = gearcore.simulate(m, transient=0, periods=1, samples_per_period=1, y0=x).y_final
+        assert np.abs(y - x).max() < 1e-7 * max(1.0, np.abs(x).max())

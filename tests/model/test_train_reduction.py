@@ -75,7 +75,8 @@ def test_equations_equal_the_physical_ones():
     Ks = K - sum(mm.stiffness * np.outer(g, g) for mm, g in zip(t._meshes, G))
     lam, V = np.linalg.eigh(np.linalg.solve(np.sqrt(M), np.linalg.solve(np.sqrt(M), K).T))
     N = np.linalg.solve(np.sqrt(M), V[:, :1])            # the rigid rotation (lam[0] = 0)
-    L = np.array([np.eye(n)[t.dofs.index(s)] for s in m.labels[2:]])
+    r1 = t._meshes[0].base_radii[0]          # rotations are arcs at the first base radius
+    L = np.array([np.eye(n)[t.dofs.index(s)] * (r1 if s.endswith("theta") else 1.0) for s in m.labels[2:]])
     S = np.vstack([G, L, (M @ N).T])
     sc = t.scales()
     b, wn = sc["length"], sc["frequency"]

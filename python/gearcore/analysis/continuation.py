@@ -171,7 +171,9 @@ def continuation(model_or_system, param, start, stop, *, n=1, y0=None, rpm=None,
     ctx = dict(run=_run, build=build, scale=param_scale, span=span, origin=start,
                direction=1.0 if stop > start else -1.0,
                integ=dict(rtol=rtol, atol=atol, method=method, bound=bound),
-               backlash=first.backlash,
+               # A train's first mesh stands for w3: its dead zone and half width beta.
+               backlash=first.meshes[0]["backlash"] if hasattr(first, "meshes") else first.backlash,
+               beta=first.meshes[0]["half_backlash"] if hasattr(first, "meshes") else 1.0,
                tol=tol, newton_iter=newton_iter, locate_tol=locate_tol, spp=samples_per_period,
                extrema=bool(extrema), imag_tol=imag_tol, dp_rel=dp_rel,
                lo=min(start, stop), hi=max(start, stop))

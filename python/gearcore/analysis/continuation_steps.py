@@ -168,7 +168,7 @@ def _tests(pt, ctx, backlash):
            "neimark-sacker": int(np.sum(complex_ & (np.abs(mu) > 1.0)))}
     if backlash:
         for e, b in (("min", 1), ("min", -1), ("max", 1), ("max", -1)):
-            out[f"{e} w3 = {b}"] = (pt.wmin if e == "min" else pt.wmax) - b
+            out[f"{e} w3 = {b}"] = (pt.wmin if e == "min" else pt.wmax) - b * ctx.get("beta", 1.0)
     return out
 
 

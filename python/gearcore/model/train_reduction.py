@@ -11,7 +11,7 @@ q_m = G_m x - e_m(t) its deflection, transmission error e_m included::
 (C_s, K_s the shafts and bearings). The rigid-body modes N (null space of the matrices at the mean
 mesh stiffness; C N = 0 is required) decouple in coordinates x = N r + Phi z with N^T M Phi = 0 and
 G Phi = [I 0]: z holds the mesh compressions, then complement coordinates (body translations
-preferred, then rotations). With z = Q + E(t), E = (e_1, ..., e_p, 0, ...)::
+preferred, then rotations, these as arcs r_1 theta at the first mesh's first base radius r_1). With z = Q + E(t), E = (e_1, ..., e_p, 0, ...)::
 
     Mz Q'' + Cz Q' + Kz Q + [I; 0] F = Phi^T F - Mz E'' - Cz E' - Kz E
 
@@ -327,6 +327,10 @@ class TrainBuilder:
             Ks -= m.stiffness * np.outer(g, g)
             Cs -= m.damping * np.outer(g, g)
         Phi, rest = self._coordinates(M, N, G, idx)
+        # Rotations as arcs at the first mesh's first base radius, so that every coordinate is a
+        # length in units of b_1 (a shaft's windup is then comparable with the mesh deflections).
+        r1 = self._meshes[0].base_radii[0]
+        Phi = Phi * np.array([1.0] * G.shape[0] + [1.0 / r1 if s.endswith("theta") else 1.0 for s in rest])
         Mz, Cz, Kz = (Phi.T @ X @ Phi for X in (M, Cs, Ks))
         m1 = self._meshes[0]
         b1 = m1.backlash if m1.backlash is not None else 1.0
