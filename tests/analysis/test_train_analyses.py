@@ -177,3 +177,20 @@ def test_continuation_on_a_train(trains):
         assert abs(np.prod(mu).real / math.exp(m.jacobian_trace * m.period) - 1.0) < 1e-6
         y = gearcore.simulate(m, transient=0, periods=1, samples_per_period=1, y0=x).y_final
         assert np.abs(y - x).max() < 1e-7 * max(1.0, np.abs(x).max())
+
+
+def test_dynamic_factor_per_mesh(trains):
+    """The paper's drive through the builder gives GearSystem's Kv and static force; a two-mesh train
+    one Kv per mesh, each at least 1 with its TE."""
+    s = gearcore.presets.paper()
+    t = gearcore.Drivetrain.from_system(s)
+    rpm = [1300.0, 1500.0]
+    a = gearcore.dynamic_factor(t, rpm, transient=150, periods=10)
+    with pytest.warns(UserWarning, match="kv_iso"):
+        b = gearcore.dynamic_factor(s.replace(pair=None), rpm, transient=150, periods=10)
+    np.testing.assert_allclose(a.kv[:, 0], b.kv, rtol=1e-9)
+    np.testing.assert_allclose(a.static_force[:, 0], b.static_force, rtol=1e-12)
+    t2, rpm2 = trains["two_mesh"]
+    r = gearcore.dynamic_factor(t2, [rpm2], transient=100, periods=8)
+    assert r.kv.shape == (1, 2) and np.all(r.kv >= 1.0) and r.meshes == ["mesh pinion1-gear1", "mesh pinion2-gear2"]
+    assert r.static_force[0, 1] < 0 < r.static_force[0, 0]        # the reversed stage on its back flank

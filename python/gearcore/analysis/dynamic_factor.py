@@ -17,9 +17,11 @@ from .._internal.validate import choice, integer, real, speeds, vector
 from .._core import SolverError
 from ..geometry.gear import GearPair
 from ..integrate.simulate import simulate
+from ..model.drivetrain import Drivetrain
 from ..model.system import GearSystem
 from ..model.units import static_state
 from .iso6336_kv import iso6336_dynamic_factor
+from .train_dynamic_factor import train_dynamic_factor
 
 __all__ = ["DynamicFactorResult", "dynamic_factor", "resonance_omegas"]
 
@@ -268,8 +270,10 @@ def dynamic_factor(system, rpm, *, pair=None, start="up", y0=None, transient=300
 
     Parameters
     ----------
-    system : gearcore.GearSystem or gearcore.config.Drive
-        The drive (a Drive also gives its GearPair for ``kv_iso``).
+    system : gearcore.GearSystem, gearcore.config.Drive or gearcore.Drivetrain
+        The drive (a Drive also gives its GearPair for ``kv_iso``); a Drivetrain gives one Kv per
+        mesh (:func:`gearcore.analysis.train_dynamic_factor.train_dynamic_factor`, the options
+        that concern the pair, ISO 6336 and progress not used).
     rpm : array
         Pinion speeds (min^-1), positive; results come back in this order.
     pair : gearcore.GearPair, optional
@@ -328,6 +332,10 @@ def dynamic_factor(system, rpm, *, pair=None, start="up", y0=None, transient=300
     >>> bool(np.all(r.kv >= 1.0))
     True
     """
+    if isinstance(system, Drivetrain):   # a train: one Kv per mesh
+        return train_dynamic_factor(system, rpm, start=start, y0=y0, transient=transient, periods=periods,
+                                    samples_per_period=samples_per_period, method=method, rtol=rtol, atol=atol,
+                                    max_steps=max_steps, bound=bound)
     # A Drive (gearcore.load_drive) is recognised by what it carries: the drive-file stage comes
     # after this one and is not imported here.
     if not isinstance(system, GearSystem) and hasattr(system, "system") and hasattr(system, "pair"):
