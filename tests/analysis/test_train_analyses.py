@@ -194,3 +194,16 @@ def test_dynamic_factor_per_mesh(trains):
     r = gearcore.dynamic_factor(t2, [rpm2], transient=100, periods=8)
     assert r.kv.shape == (1, 2) and np.all(r.kv >= 1.0) and r.meshes == ["mesh pinion1-gear1", "mesh pinion2-gear2"]
     assert r.static_force[0, 1] < 0 < r.static_force[0, 0]        # the reversed stage on its back flank
+
+
+def test_regime_map_rows_are_the_sweeps_of_the_varied_train(trains):
+    t, _ = trains["torsional"]
+    xs, ys = [1400.0, 1600.0], [4e-6, 8e-6]
+    kw = dict(transient=50, samples=32)
+    r = gearcore.regime_map(t, ("rpm", xs), ("mesh1.te_amplitude", ys), poincare=True, progress=False, **kw)
+    for j, y in enumerate(ys):
+        b = gearcore.bifurcation(t.varied("mesh1.te_amplitude", y), "rpm", xs, **kw)
+        np.testing.assert_array_equal(r.poincare[j], b.poincare)
+        np.testing.assert_array_equal(r.period[j], b.period)
+    with pytest.raises(ValueError, match="mesh<i>"):
+        gearcore.regime_map(t, ("rpm", xs), ("mesh3.te_amplitude", ys), **kw)

@@ -169,6 +169,79 @@ class TrainBuilder:
             t.add_load("gear", harmonic_torque=-h * s.R2)
         return t
 
+    def varied(self, name, value):
+        """A copy with one number of a mesh or a load changed: ``name`` is ``"mesh<i>.<field>"``
+        (field te_amplitude, backlash or phase; i from 1 in the order added) or ``"load<i>.<field>"``
+        (torque, power or harmonic_torque, which that load must have). What a regime map's second
+        axis varies.
+
+        Returns
+        -------
+        gearcore.Drivetrain
+
+        Examples
+        --------
+        >>> import gearcore
+        >>> t = gearcore.Drivetrain.from_system(gearcore.presets.paper())
+        >>> t.varied("mesh1.te_amplitude", 2e-5)._meshes[0].te_amplitude
+        2e-05
+        """
+        import copy
+        import dataclasses
+        import re
+
+        hit = re.fullmatch(r"(mesh|load)([1-9][0-9]*)\.(\w+)", name) if isinstance(name, str) else None
+        items = {"mesh": self._meshes, "load": self._loads}
+        fields = {"mesh": ("te_amplitude", "backlash", "phase"), "load": ("torque", "power", "harmonic_torque")}
+        if hit is None or int(hit[2]) > len(items[hit[1]]) or hit[3] not in fields[hit[1]]:
+            raise ValueError(f"name must be 'mesh<i>.<{'|'.join(fields['mesh'])}>' or "
+                             f"'load<i>.<{'|'.join(fields['load'])}>' of an existing mesh or load, got {name!r}")
+        kind, i, field = hit[1], int(hit[2]) - 1, hit[3]
+        t = copy.copy(self)
+        t._meshes, t._springs, t._shafts, t._frames = list(self._meshes), list(self._springs), list(self._shafts), \
+            dict(self._frames)
+        t._loads = [dict(ld) for ld in self._loads]
+        if kind == "mesh":
+            v = real(name, value, positive=field == "backlash") if field != "phase" else real(name, value)
+            if field == "te_amplitude" and v < 0:
+                raise ValueError(f"{name} must be >= 0, got {v}")
+            t._meshes[i] = dataclasses.replace(t._meshes[i], **{field: v})
+        else:
+            key = "harmonic" if field == "harmonic_torque" else field
+            if key not in t._loads[i]:
+                raise ValueError(f"{name}: load {i + 1} has no {field}")
+            t._loads[i][key] = real(name, value, minimum=0.0 if field == "power" else None)
+        return t
+
+    def to_dict(self):
+        """The train as plain, JSON-safe data: bodies, elements (name, stiffness, damping), meshes
+        (their fields, waveforms as kind and params) and loads; what a regime map records.
+
+        Returns
+        -------
+        dict
+
+        Examples
+        --------
+        >>> import gearcore, json
+        >>> d = gearcore.Drivetrain.from_system(gearcore.presets.paper()).to_dict()
+        >>> sorted(d), len(json.dumps(d)) > 0
+        (['bodies', 'elements', 'loads', 'meshes', 'name'], True)
+        """
+        import dataclasses
+
+        def plain(v):
+            if isinstance(v, Stiffness):
+                return {"kind": v.kind, **{k: plain(p) for k, p in v.params.items()}}
+            if isinstance(v, (np.ndarray, list, tuple)):
+                return [plain(x) for x in v]
+            return v.item() if isinstance(v, np.generic) else v
+        return {"name": self.name,
+                "bodies": [plain(dataclasses.asdict(b)) for b in self._bodies.values()],
+                "elements": [[e, float(k), float(c)] for e, _, k, c in self._springs],
+                "meshes": [{f.name: plain(getattr(m, f.name)) for f in dataclasses.fields(m)} for m in self._meshes],
+                "loads": [dict(ld) for ld in self._loads]}
+
     # -- the reduction -----------------------------------------------------------------------------
     def _rigid(self, M, K):
         d = np.sqrt(np.diag(M))

@@ -270,7 +270,8 @@ def regime_map(model_or_system, x, y, *, rpm=None, transient=300, samples=64, ma
     # Before the axis values are validated (seconds for 10^4 x 10^4): the map's arrays in memory
     # (Poincare sets only when kept without a store) and its mesh periods.
     check_sweep(f"regime_map: a {yv.size} x {xv.size} grid", xv.size * yv.size, sweep,
-                2 * getattr(model_or_system, "dof", 3), poincare=poincare and store is None)
+                2 * (len(model_or_system.dofs) if hasattr(model_or_system, "dofs") else getattr(model_or_system, "dof", 3)),
+                poincare=poincare and store is None)
     row = _row_builder(model_or_system, x_name, y_name, rpm)
     nthreads = 0 if threads is None else integer("threads", threads, minimum=1, maximum=4096)
     chunk_size = integer("chunk_size", chunk_size, minimum=1, maximum=10_000_000)

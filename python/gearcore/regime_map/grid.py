@@ -6,6 +6,7 @@ import numpy as np
 
 from ..model.model import PARAMETERS, Model
 from ..analysis.sweep import model_builder as _model_builder
+from ..model.drivetrain import Drivetrain
 from ..model.system import GearSystem
 
 
@@ -39,8 +40,14 @@ def _row_builder(base, x_name, y_name, rpm):
         _check_axis("x", base, x_name, rpm)
         _check_axis("y", base, y_name, rpm)
         return lambda yv: _model_builder(base.replace(**{y_name: yv}), x_name, None)
+    if isinstance(base, Drivetrain):
+        # A train: x its speed, y a number of one of its meshes or loads (Drivetrain.varied).
+        if x_name != "rpm" or rpm is not None:
+            raise ValueError(f"x = {x_name!r}: a Drivetrain's map has x = 'rpm' (and no rpm argument)")
+        base.varied(y_name, 0.0 if y_name.endswith("phase") else 1.0)    # checks the name
+        return lambda yv: (lambda xv, t=base.varied(y_name, yv): t.model(xv))
     if not isinstance(base, GearSystem):
-        raise ValueError("model_or_system must be a gearcore.Model or a gearcore.GearSystem, got "
+        raise ValueError("model_or_system must be a gearcore.Model, GearSystem or Drivetrain, got "
                          f"{type(base).__name__}")
     if "rpm" in (x_name, y_name):
         if rpm is not None:
