@@ -161,3 +161,27 @@ def test_refusals():
         t.add_load("a")
     with pytest.raises(ValueError, match="backlash"):
         t.add_mesh("a", "b", stiffness=1e8, base_radii=(0.05, 0.1), backlash=0.0)
+
+
+def test_matrix_form_of_the_paper_drive():
+    """The paper's drive written as matrices (Drivetrain.from_matrices) gives GearSystem.model's rhs."""
+    s = gearcore.presets.paper().replace(te_amplitude=2e-5)
+    rpm = 1300.0
+    T1, _ = s.torques(rpm)
+    t = gearcore.Drivetrain.from_matrices(
+        np.diag([s.m1, s.I1, s.m2, s.I2]), np.diag([s.c1, 0.0, s.c2, 0.0]), np.diag([s.k1, 0.0, s.k2, 0.0]),
+        meshes=[dict(gradient=[1.0, s.R1, -1.0, s.R2], stiffness=s.mesh_stiffness, order=s.Z1, backlash=s.backlash,
+                     te_amplitude=s.te_amplitude, damping_ratio=s.mesh_damping_ratio, mass=s.equivalent_mass)],
+        forces=[0.0, T1, 0.0, T1 * s.R2 / s.R1], labels=["pinion.y", "pinion.theta", "gear.y", "gear.theta"])
+    m, g = t.model(rpm), s.model(rpm)
+    assert m.labels == ["mesh 1", "pinion.y", "gear.y"] and m.Omega == pytest.approx(g.Omega, rel=1e-15)
+    rng = np.random.default_rng(3)
+    for _ in range(30):
+        y, tau = 2.0 * rng.normal(size=6), rng.uniform(0, 60)
+        ours = np.empty(6)
+        ours[[4, 5, 0, 1, 2, 3]] = train_reference.rhs_at(m, tau, y[[4, 5, 0, 1, 2, 3]])
+        np.testing.assert_allclose(ours, g.rhs(tau, y), rtol=1e-12, atol=1e-12)
+    assert gearcore.simulate(t, rpm=rpm, transient=0, periods=1).success     # analyses take it
+    with pytest.raises(ValueError, match="gradient"):
+        gearcore.Drivetrain.from_matrices(np.eye(2), np.zeros((2, 2)), np.zeros((2, 2)),
+                                          meshes=[dict(gradient=[1.0], stiffness=1.0, order=1)])

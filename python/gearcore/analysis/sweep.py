@@ -17,6 +17,7 @@ from .._internal.progress import progress_callback
 from ..model.system import GearSystem
 from ..model.drivetrain import Drivetrain
 from ..model.kinds import speed_parameter
+from ..model.train_matrices import MatrixTrain
 from ..model.train_model import TrainModel
 
 __all__ = ["REGIMES", "STATUS", "STARTS", "SweepSettings", "model_builder", "run_sweep", "sweep_settings",
@@ -208,7 +209,7 @@ def model_builder(base, param, rpm):
             raise ValueError(f"param must be one of the model parameters {', '.join(PARAMETERS)}, "
                              f"got {param!r}")
         return lambda v: base.replace(**{param: v})
-    if isinstance(base, (TrainModel, Drivetrain)):
+    if isinstance(base, (TrainModel, Drivetrain, MatrixTrain)):
         # A train's one swept parameter is its speed: Omega of the model, rpm of the drivetrain.
         want = speed_parameter(base)
         if param != want:

@@ -7,12 +7,13 @@ from .._internal.validate import real
 from .drivetrain import Drivetrain
 from .model import Model
 from .system import GearSystem
+from .train_matrices import MatrixTrain
 from .train_model import TrainModel
 
 __all__ = ["MODELS", "SYSTEMS", "mesh_index", "resolve", "speed_parameter"]
 
 MODELS = (Model, TrainModel)        # nondimensional: their speed is Omega
-SYSTEMS = (GearSystem, Drivetrain)  # physical: their speed is rpm
+SYSTEMS = (GearSystem, Drivetrain, MatrixTrain)  # physical: their speed is rpm
 
 
 def resolve(obj, rpm=None, name="model"):

@@ -32,6 +32,7 @@ from ..mesh.energy_method import mesh_stiffness
 from ..mesh.waveform import Stiffness
 from .adhesion import Adhesion
 from .system import MOTOR_LAWS
+from .train_matrices import MatrixTrain, coordinates, nondimensional
 from .train_model import TrainModel
 
 __all__ = ["TrainBuilder", "mesh_extras"]
@@ -242,6 +243,25 @@ class TrainBuilder:
                 "meshes": [{f.name: plain(getattr(m, f.name)) for f in dataclasses.fields(m)} for m in self._meshes],
                 "loads": [dict(ld) for ld in self._loads]}
 
+    @classmethod
+    def from_matrices(cls, M, C, K, *, meshes, forces=None, labels=None, name="matrix train"):
+        """A train written in matrix form (:class:`gearcore.model.train_matrices.MatrixTrain`):
+        structural M, C, K (SI, meshes left out) and the meshes by their gradients.
+
+        Returns
+        -------
+        gearcore.model.train_matrices.MatrixTrain
+
+        Examples
+        --------
+        >>> import gearcore
+        >>> t = gearcore.Drivetrain.from_matrices([[1.0, 0], [0, 2.0]], [[0, 0], [0, 0]], [[0, 0], [0, 0]],
+        ...     meshes=[dict(gradient=[1.0, 1.0], stiffness=1e8, order=20)])
+        >>> t.excitation(600.0)["harmonics"]
+        [1]
+        """
+        return MatrixTrain(M, C, K, meshes=meshes, forces=forces, labels=labels, name=name)
+
     # -- the reduction -----------------------------------------------------------------------------
     def _rigid(self, M, K):
         d = np.sqrt(np.diag(M))
@@ -340,30 +360,7 @@ class TrainBuilder:
                 "period_s": float(2.0 * math.pi / base), "mesh_periods": h[0]}
 
     def _coordinates(self, M, N, G, idx):
-        """Phi (n x (n - r)) with G Phi = [I 0], N^T M Phi = 0, and the complement's labels."""
-        n, p = M.shape[0], G.shape[0]
-        if np.linalg.matrix_rank(G, tol=1e-9 * np.abs(G).max()) < p:
-            raise ValueError("meshes: their deflections are dependent (a closed loop of meshes): the "
-                             "reduction needs one coordinate per mesh")
-        rows = [G, (M @ N).T]
-        names = list(self.dofs)
-        scale = np.abs(N).max() if N.size else 1.0
-        order = sorted(range(n), key=lambda j: (names[j].endswith("theta"),
-                                                bool(N.size and np.abs(N[j]).max() > 1e-9 * scale), j))
-        chosen = []
-        for j in order:
-            if p + len(chosen) + N.shape[1] == n:
-                break
-            e = np.zeros((1, n))
-            e[0, j] = 1.0
-            S = np.vstack(rows + [e])
-            if np.linalg.matrix_rank(S, tol=1e-9 * np.abs(S).max()) == S.shape[0]:
-                rows.append(e)
-                chosen.append(j)
-        S = np.vstack(rows[:1] + rows[2:] + rows[1:2])
-        rhs = np.zeros((n, n - N.shape[1]))
-        rhs[: n - N.shape[1]] = np.eye(n - N.shape[1])
-        return np.linalg.solve(S, rhs), [names[j] for j in chosen]
+        return coordinates(M, N, G, list(self.dofs))
 
     def model(self, rpm, **overrides):
         """The nondimensional :class:`gearcore.TrainModel` at ``rpm`` (speed of the first mesh's
@@ -404,15 +401,8 @@ class TrainBuilder:
         # length in units of b_1 (a shaft's windup is then comparable with the mesh deflections).
         r1 = self._meshes[0].base_radii[0]
         Phi = Phi * np.array([1.0] * G.shape[0] + [1.0 / r1 if s.endswith("theta") else 1.0 for s in rest])
-        Mz, Cz, Kz = (Phi.T @ X @ Phi for X in (M, Cs, Ks))
         m1 = self._meshes[0]
-        b1 = m1.backlash if m1.backlash is not None else 1.0
-        k1 = m1.stiffness
         me1 = self._mesh_mass(m1.a, m1.b, *m1.base_radii)
-        wn = math.sqrt(k1 / me1)
-        Minv = np.linalg.inv(Mz)
-        A = Minv @ Cz / wn
-        B = Minv @ Kz / wn ** 2
         w_ref = 2.0 * math.pi * rpm / 60.0
         F0, Fh = np.zeros(n), np.zeros(n)
         balance = None
@@ -433,36 +423,8 @@ class TrainBuilder:
         if balance is not None:    # N^T F = 0: no acceleration of the rigid rotation
             j, s = balance
             F0[j] -= (v @ F0) / v[j]
-        f0 = Minv @ (Phi.T @ F0) / (b1 * wn ** 2)
-        h = ex["harmonics"]
-        forcing = {}
-
-        def add(order, part, power, vec):
-            f = forcing.setdefault(order, {"order": order, "cos": np.zeros((3, n - N.shape[1])),
-                                           "sin": np.zeros((3, n - N.shape[1]))})
-            f[part][power] += vec
-        if np.any(Fh):
-            add(h[0], "cos", 0, Minv @ (Phi.T @ Fh) / (b1 * wn ** 2))
-        meshes = []
-        for i, (m, k) in enumerate(zip(self._meshes, h)):
-            a = m.te_amplitude / b1
-            if a:
-                e = np.zeros(n - N.shape[1])
-                e[i] = a
-                # E = a cos(k W tau + phi): -E'' - A E' - B E, split by powers of Omega.
-                for part, c in (("cos", math.cos(m.phase)), ("sin", -math.sin(m.phase))):
-                    add(k, part, 2, k * k * c * e)
-                    add(k, part, 0, -c * (B @ e))
-                for part, c in (("cos", math.sin(m.phase)), ("sin", math.cos(m.phase))):
-                    add(k, part, 1, k * c * (A @ e))
-            wave = m.waveform.scaled(1.0 / k1) if m.waveform is not None else Stiffness.constant(m.stiffness / k1)
-            gain = Minv[:, i] * me1
-            meshes.append(dict(coordinate=i, stiffness=wave, damping=m.damping * wn / k1,
-                               half_backlash=(m.backlash or b1) / b1, backlash=m.backlash is not None,
-                               harmonic=k, phase=m.phase, gain=gain))
         labels = [f"mesh {m.a}-{m.b}" for m in self._meshes] + rest
-        kw = dict(A=A, B=B, f0=f0, Omega=ex["frequency"] / wn, meshes=meshes,
-                  forcing=[forcing[k] for k in sorted(forcing)], labels=labels)
+        kw = nondimensional(M, Cs, Ks, Phi, F0, Fh, self._meshes, ex["harmonics"], me1, ex["frequency"], labels)
         kw.update(overrides)
         return TrainModel(**kw)
 
