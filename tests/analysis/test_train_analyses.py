@@ -207,3 +207,13 @@ def test_regime_map_rows_are_the_sweeps_of_the_varied_train(trains):
         np.testing.assert_array_equal(r.period[j], b.period)
     with pytest.raises(ValueError, match="mesh<i>"):
         gearcore.regime_map(t, ("rpm", xs), ("mesh3.te_amplitude", ys), **kw)
+
+
+def test_xarray_views_name_the_trains_coordinates(trains):
+    pytest.importorskip("xarray")
+    t, rpm = trains["torsional"]
+    ds = gearcore.simulate(t, rpm=rpm, transient=0, periods=2).to_xarray()
+    assert list(ds["state"].values) == ["mesh pinion-compound", "mesh pinion-compound'",
+                                        "mesh compound-gear", "mesh compound-gear'"]
+    b = gearcore.bifurcation(t, "rpm", [rpm], transient=10, samples=32).to_xarray()
+    assert list(b["state"].values)[0] == "mesh pinion-compound"

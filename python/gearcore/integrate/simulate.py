@@ -12,7 +12,7 @@ from .. import _core
 from .._internal.result import ResultMixin
 from .._internal.memory import check_request
 from .._internal.validate import integer, real, vector
-from ..model.kinds import SYSTEMS, mesh_index, resolve
+from ..model.kinds import mesh_index, resolve
 from ..model.model import Model
 from ..model.modal import settle_transient
 from ..model.system import GearSystem
@@ -201,7 +201,7 @@ def simulate(model, *, rpm=None, transient=200, periods=100, samples_per_period=
     >>> r.success, r.poincare.shape
     (True, (8, 2))
     """
-    system = model if isinstance(model, SYSTEMS) else None
+    system = model if isinstance(model, GearSystem) else None   # the SI view is the pair's
     model = as_model(model, rpm)
     if isinstance(transient, str) and transient == "auto":
         transient = settle_transient(model)

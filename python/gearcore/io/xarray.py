@@ -77,12 +77,14 @@ def simulation_to_xarray(result):
     dim = result.y.shape[1]
     coords = {
         "time": ("time", result.t, {"units": _NONDIM, "long_name": "nondimensional time tau = wn t"}),
-        "state": _state_coord(dim),
+        "state": _state_coord(dim, getattr(result, "model", None)),
     }
     data = {
         "y": _var(("time", "state"), result.y, _NONDIM, "state (displacements / b, velocities / (b wn))"),
-        "force": _var(("time",), result.force, _NONDIM, "mesh force / (b k_mean)"),
-        "contact": _contact_var(("time",), result.contact),
+        # A train has one force and one contact branch per mesh.
+        "force": _var(("time",) + (("mesh",) if np.ndim(result.force) == 2 else ()), result.force, _NONDIM,
+                      "mesh force / (b k_mean)"),
+        "contact": _contact_var(("time",) + (("mesh",) if np.ndim(result.contact) == 2 else ()), result.contact),
         "poincare": _var(("sample", "state"), result.poincare, _NONDIM,
                          "state at mesh phase 0 of each recorded period"),
         "y_final": _var(("state",), result.y_final, _NONDIM, "state at the end of the run"),
@@ -177,7 +179,8 @@ def bifurcation_to_xarray(result):
                                                 "Floquet multipliers, real part")
         data["floquet_multipliers_imag"] = _var((p, "multiplier"), mult.imag, _NONDIM,
                                                 "Floquet multipliers, imaginary part")
-    coords = {p: _param_coord(p, result.values), "state": _state_coord(dim)}
+    coords = {p: _param_coord(p, result.values),
+              "state": _state_coord(dim, result.models[0] if getattr(result, "models", None) else None)}
     return xr.Dataset(data, coords=coords, attrs={"title": f"gearcore bifurcation sweep over {p}",
                                                   "param": p, "settings": _json(result.settings)})
 
@@ -380,7 +383,7 @@ def floquet_to_xarray(result):
             "multipliers_real": _var(("multiplier",), mult.real, _NONDIM, "Floquet multipliers, real part"),
             "multipliers_imag": _var(("multiplier",), mult.imag, _NONDIM, "Floquet multipliers, imaginary part"),
             "monodromy": _var(("state", "state_in"), result.monodromy, _NONDIM, "monodromy matrix")}
-    return xr.Dataset(data, coords={"state": _state_coord(dim)}, attrs={
+    return xr.Dataset(data, coords={"state": _state_coord(dim, getattr(result, "model", None))}, attrs={
         "title": "gearcore Floquet analysis", "max_modulus": float(result.max_modulus),
         "stable": int(bool(result.stable)), "bifurcation": result.bifurcation,
         "converged": int(bool(result.converged)), "n": int(result.n), "settings": _json(result.settings)})

@@ -21,16 +21,22 @@ def xr():
     return xarray
 
 
-def state_names(dim):
-    return ["w3", "w3'"] if dim == 2 else ["w1", "w1'", "w2", "w2'", "w3", "w3'"]
+def state_names(dim, model=None):
+    # A train names its own coordinates; the pair's model has w1, w2, w3; anything else y0, y1, ...
+    labels = getattr(model, "state_labels", None)
+    if labels is not None and len(labels) == dim:
+        return list(labels)
+    if dim in (2, 6):
+        return ["w3", "w3'"] if dim == 2 else ["w1", "w1'", "w2", "w2'", "w3", "w3'"]
+    return [f"y{i}" for i in range(dim)]
 
 
 def var(dims, data, units, long_name, **attrs):
     return (dims, np.asarray(data), {"units": units, "long_name": long_name, **attrs})
 
 
-def state_coord(dim):
-    return ("state", np.array(state_names(dim)),
+def state_coord(dim, model=None):
+    return ("state", np.array(state_names(dim, model)),
             {"units": NONDIM, "long_name": "state component: w = displacement / b, ' = d/dtau"})
 
 
