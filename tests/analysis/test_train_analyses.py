@@ -217,3 +217,14 @@ def test_xarray_views_name_the_trains_coordinates(trains):
                                         "mesh compound-gear", "mesh compound-gear'"]
     b = gearcore.bifurcation(t, "rpm", [rpm], transient=10, samples=32).to_xarray()
     assert list(b["state"].values)[0] == "mesh pinion-compound"
+
+
+def test_stroboscopic_map_of_a_train(trains):
+    """The map's image is the response after one period; its Jacobian's determinant exp(trace x T)."""
+    t, rpm = trains["torsional"]
+    m = t.model(rpm)
+    x = m.static_state() + 0.01
+    image, jac = gearcore.stroboscopic_map(t, x, rpm=rpm)
+    y = gearcore.simulate(m, transient=0, periods=1, samples_per_period=1, y0=x).y_final
+    np.testing.assert_allclose(image, y, rtol=0, atol=1e-8 * np.abs(y).max())
+    assert abs(np.linalg.det(jac) / math.exp(m.jacobian_trace * m.period) - 1.0) < 1e-6
