@@ -137,6 +137,8 @@ def test_sweeps_run_on_trains(trains):
     b = gearcore.bifurcation(m, "Omega", [m.Omega], transient=100, samples=32)
     assert a.poincare.shape == (2, 32, m.dim) and b.poincare.shape == (1, 32, m.dim)
     assert a.coordinate("w3") == 0 and a.coordinate("pinion1.y") == 4
+    assert a.settings["mesh_periods"] == 2 and a.settings["period_s"][1] == t.excitation(1200.0)["period_s"]
+    assert gearcore.simulate(t, rpm=rpm, transient=0, periods=1).settings["mesh_periods"] == 2
     with pytest.raises(ValueError, match="param must be 'rpm'"):
         gearcore.bifurcation(t, "Omega", [1.0])
     with pytest.raises(ValueError, match="param must be 'Omega'"):

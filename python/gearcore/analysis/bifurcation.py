@@ -362,6 +362,9 @@ def bifurcation(model_or_system, param, values, *, rpm=None, transient=300, samp
     record = _settings(param=param, rpm=rpm, threads=int(r["threads"]), threads_requested=threads,
                        y0=None if y0 is None else y0.tolist(), start=start, lyapunov_refine=lyapunov_refine,
                        **settings.as_dict())
+    if hasattr(model_or_system, "excitation"):   # a train: its common period at each speed
+        ex = [model_or_system.excitation(float(v)) for v in values]
+        record.update(period_s=[e["period_s"] for e in ex], mesh_periods=ex[0]["mesh_periods"])
     fq = r.get("floquet")
     npts = values.size
     fmax = fmult = fbif = fconv = forbit = fstatus = freason = fseed = None

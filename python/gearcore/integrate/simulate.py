@@ -202,6 +202,8 @@ def simulate(model, *, rpm=None, transient=200, periods=100, samples_per_period=
     (True, (8, 2))
     """
     system = model if isinstance(model, GearSystem) else None   # the SI view is the pair's
+    # A train says its common period (s) and how many periods of its first mesh that is.
+    excitation = model.excitation(rpm) if hasattr(model, "excitation") and rpm is not None else None
     model = as_model(model, rpm)
     if isinstance(transient, str) and transient == "auto":
         transient = settle_transient(model)
@@ -226,6 +228,8 @@ def simulate(model, *, rpm=None, transient=200, periods=100, samples_per_period=
     settings = dict(transient=transient, periods=periods, samples_per_period=samples_per_period,
                     y0=None if y0 is None else y0.tolist(), **io.as_dict(),
                     version=_core.__version__, sundials=_core.sundials_version)
+    if excitation is not None:
+        settings.update(period_s=excitation["period_s"], mesh_periods=excitation["mesh_periods"])
     return SimulationResult(t=r["t"], y=r["y"], force=r["force"], contact=r["contact"],
                             poincare=r["poincare"], y_final=r["y_final"], status=r["status"],
                             message=r["message"], stats=stats, settings=settings, model=model,
