@@ -141,3 +141,59 @@ def test_the_idler_reverses_the_gear():
     # Base radii set the speed ratio: theta_gear / theta_pinion = r_b,pinion / r_b,gear = 20 / 47.
     assert th["gear"] / th["pinion"] == pytest.approx(20 / 47, rel=1e-9)
     assert math.isclose(sum(modes.kinetic[b][0] for b in th), 1.0, rel_tol=1e-12)
+
+
+def test_a_file_with_loads_and_nonlinear_mesh_keys_gives_the_same_model():
+    """[[load]] tables and the meshes' backlash, TE, damping ratio, phase and teeth give the model of
+    the same train built in Python (the paper's drive with a wheel's adhesion)."""
+    s = gearcore.presets.paper()
+    text = f"""
+[[body]]
+name = "pinion"
+mass = {s.m1!r}
+inertia = {s.I1!r}
+dofs = "y theta"
+[[body]]
+name = "gear"
+mass = {s.m2!r}
+inertia = {s.I2!r}
+dofs = "y theta"
+[[bearing]]
+body = "pinion"
+ky = {s.k1!r}
+cy = {s.c1!r}
+[[bearing]]
+body = "gear"
+ky = {s.k2!r}
+cy = {s.c2!r}
+[[mesh]]
+between = ["pinion", "gear"]
+stiffness = 1.4e9
+base_radii = [{s.R1!r}, {s.R2!r}]
+pressure_angle_deg = 0.0
+teeth = [23, 120]
+backlash = 1e-4
+te_amplitude = 2e-5
+damping_ratio = 0.03
+phase = 0.2
+[[load]]
+body = "pinion"
+power = 5e5
+law = "traction"
+base_speed_rpm = 1200.0
+harmonic_torque = 30.0
+[[load]]
+body = "gear"
+adhesion = {{ creep = 0.004 }}
+"""
+    t = drivetrain_from_dict(tomllib.loads(text))
+    u = gearcore.Drivetrain.from_system(s.replace(mesh_stiffness=gearcore.Stiffness.constant(1.4e9), backlash=1e-4,
+                                                  te_amplitude=2e-5, mesh_damping_ratio=0.03, motor_power=5e5,
+                                                  motor_law="traction", base_speed_rpm=1200.0,
+                                                  adhesion=gearcore.Adhesion(creep=0.004)))
+    u._meshes[0] = type(u._meshes[0])(**{**u._meshes[0].__dict__, "phase": 0.2})
+    u._loads[0]["harmonic"] = 30.0
+    u._loads[1]["harmonic"] = 0.0
+    assert t.model(1500.0) == u.model(1500.0)
+    with pytest.raises(ValueError, match=r"\[\[load\]\] 2: adhesion"):
+        drivetrain_from_dict(tomllib.loads(text.replace("creep = 0.004", "slip = 0.004")))

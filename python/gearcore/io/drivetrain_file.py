@@ -10,6 +10,7 @@ import sys
 
 from ..geometry.gear import Gear, GearPair
 from ..mesh.energy_method import mesh_stiffness
+from ..model.adhesion import Adhesion
 from ..model.drivetrain import Drivetrain
 
 if sys.version_info >= (3, 11):
@@ -62,9 +63,26 @@ DRIVETRAIN_SCHEMA = {
         "damping": ("number", 0.0, "mesh damping along the line of action (N s/m)"),
         "teeth": ("pair", None, "tooth counts of the two gears, for the mesh frequency of Drivetrain.model "
                                 "(none: from the gears)"),
+        "varying": ("bool", False, "with gears: the energy method's stiffness over the mesh cycle (the "
+                                   "nonlinear model's waveform) instead of its mean"),
+        "backlash": ("number", None, "half backlash (m); none: permanent contact"),
+        "te_amplitude": ("number", 0.0, "transmission-error amplitude (m)"),
+        "damping_ratio": ("number", None, "mesh damping ratio zeta (instead of damping)"),
+        "phase": ("number", 0.0, "phase of the mesh cycle (rad)"),
+    },
+    "load": {
+        "body": ("str", _REQ, "the body the torque acts on (along the running direction)"),
+        "torque": ("number", None, "constant torque (N m; negative brakes)"),
+        "power": ("number", None, "motor power (W), with law"),
+        "law": ("str", "constant_power", "constant_power, constant_torque or traction"),
+        "rated_speed_rpm": ("number", None, "rated speed of the body (rpm): the base speed by default"),
+        "base_speed_rpm": ("number", None, "base speed of the constant_torque and traction laws (rpm)"),
+        "adhesion": ("table", None, "a wheel's adhesion: keys of gearcore.Adhesion (creep, critical_creep, "
+                                    "f_m, k_f, axle_load, wheel_radius)"),
+        "harmonic_torque": ("number", 0.0, "torque amplitude at the first mesh's frequency (N m)"),
     },
 }
-_ARRAYS = ("body", "shaft", "bearing", "mesh")
+_ARRAYS = ("body", "shaft", "bearing", "mesh", "load")
 
 
 def _value(where, kind, v):
@@ -92,6 +110,10 @@ def _value(where, kind, v):
         if not (isinstance(v, list) and len(v) == 2):
             raise ValueError(f"{where}: must be two numbers, got {v!r}")
         return tuple(_value(where, "number", x) for x in v)
+    if kind == "table":
+        if not isinstance(v, dict):
+            raise ValueError(f"{where}: must be a table, got {v!r}")
+        return dict(v)
     if kind == "gears":
         if not (isinstance(v, list) and len(v) == 2 and all(isinstance(x, dict) for x in v)):
             raise ValueError(f"{where}: must be two tables of gear keys, got {v!r}")
@@ -164,6 +186,16 @@ def _add(t, name, where, r):
     elif name == "bearing":
         t.add_bearing(r["body"], kx=r["kx"], ky=r["ky"], ktheta=r["ktheta"], cx=r["cx"], cy=r["cy"],
                       ctheta=r["ctheta"], on=r["on"], at=r["at"])
+    elif name == "load":
+        adhesion = None
+        if r["adhesion"] is not None:
+            try:
+                adhesion = Adhesion(**r["adhesion"])
+            except TypeError as e:
+                raise ValueError(f"adhesion: {e}") from None
+        t.add_load(r["body"], torque=r["torque"], power=r["power"], rated_speed_rpm=r["rated_speed_rpm"],
+                   law=r["law"], base_speed_rpm=r["base_speed_rpm"], adhesion=adhesion,
+                   harmonic_torque=r["harmonic_torque"])
     else:
         k, radii = r["stiffness"], r["base_radii"]
         if r["gears"] is not None:
@@ -173,7 +205,8 @@ def _add(t, name, where, r):
             pair = GearPair(_gear("gears 1", r["gears"][0]), _gear("gears 2", r["gears"][1]),
                             nominal_load=r["load"] or 0.0)
             if k is None:
-                k = mesh_stiffness(pair, load=r["load"] or 0.0).mean
+                computed = mesh_stiffness(pair, load=r["load"] or 0.0)
+                k = computed.to_stiffness() if r["varying"] else computed.mean
             if radii is None:
                 radii = (pair.pinion.base_radius, pair.gear.base_radius)
             teeth = (pair.pinion.teeth, pair.gear.teeth)
@@ -187,7 +220,8 @@ def _add(t, name, where, r):
             raise ValueError("give stiffness and base_radii, or the two gears")
         t.add_mesh(*r["between"], stiffness=k, base_radii=radii, pressure_angle_deg=r["pressure_angle_deg"],
                    position_angle_deg=r["position_angle_deg"], side=r["side"], internal=r["internal"],
-                   damping=r["damping"], teeth=teeth)
+                   damping=r["damping"], teeth=teeth, backlash=r["backlash"], te_amplitude=r["te_amplitude"],
+                   damping_ratio=r["damping_ratio"], phase=r["phase"])
 
 
 def is_drivetrain_file(data):
