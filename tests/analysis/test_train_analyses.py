@@ -65,12 +65,17 @@ def _run(f, *args, **kw):
 
 
 def planetary():
-    """The Lin & Parker stage with mesh stiffness variation, backlash, TE and a torque through it."""
-    t = gearcore.presets.drivetrain("planetary")
-    for i, m in enumerate(t._meshes):
-        t._meshes[i] = type(m)(**{**m.__dict__, "waveform": gearcore.Stiffness.rectangular(1.6, 5.6e8, 4.1e8),
-                                  "backlash": 20e-6, "te_amplitude": 3e-6, "phase": 0.4 * i,
-                                  "damping": 2 * 0.03 * math.sqrt(5e8 * 0.2)})
+    """The Lin & Parker stage (the preset's bodies, bearings and mesh geometry) with mesh stiffness
+    variation, backlash, TE and damping per mesh added through add_mesh, and a torque through it."""
+    p = gearcore.presets.drivetrain("planetary")
+    t = gearcore.Drivetrain("planetary, nonlinear")
+    t._bodies, t._frames = dict(p._bodies), dict(p._frames)
+    t._springs = [s for s in p._springs if not s[0].startswith("mesh")]
+    for i, m in enumerate(p._meshes):
+        t.add_mesh(m.a, m.b, stiffness=gearcore.Stiffness.rectangular(1.6, 5.6e8, 4.1e8), base_radii=m.base_radii,
+                   pressure_angle_deg=m.pressure_angle_deg, position_angle_deg=m.position_angle_deg, side=m.side,
+                   internal=m.internal, teeth=m.teeth, backlash=20e-6, te_amplitude=3e-6, damping_ratio=0.03,
+                   phase=0.4 * i)
     t.add_load("sun", torque=60.0)
     t.add_load("carrier")
     return t
@@ -221,12 +226,26 @@ def test_xarray_views_name_the_trains_coordinates(trains):
     assert list(b["state"].values)[0] == "mesh pinion-compound"
 
 
-def test_stroboscopic_map_of_a_train(trains):
-    """The map's image is the response after one period; its Jacobian's determinant exp(trace x T)."""
-    t, rpm = trains["torsional"]
+@pytest.mark.parametrize("name", ["torsional", "planetary"])
+def test_stroboscopic_map_of_a_train(trains, name):
+    """The map's image is the response after one period; its Jacobian's determinant exp(trace x T)
+    (the planetary stage's 34 x 34: log det -39.07)."""
+    t, rpm = trains[name]
     m = t.model(rpm)
     x = m.static_state() + 0.01
     image, jac = gearcore.stroboscopic_map(t, x, rpm=rpm)
     y = gearcore.simulate(m, transient=0, periods=1, samples_per_period=1, y0=x).y_final
     np.testing.assert_allclose(image, y, rtol=0, atol=1e-8 * np.abs(y).max())
-    assert abs(np.linalg.det(jac) / math.exp(m.jacobian_trace * m.period) - 1.0) < 1e-6
+    sign, logdet = np.linalg.slogdet(jac)
+    assert sign == 1.0 and abs(logdet - m.jacobian_trace * m.period) < 1e-6
+
+
+@pytest.mark.parametrize("name", ["two_mesh", "planetary", "torsional"])
+def test_core_rhs_of_the_built_trains_matches_the_reference(trains, name):
+    t, rpm = trains[name]
+    m = t.model(rpm)
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        y, tau = 2.0 * rng.normal(size=m.dim), rng.uniform(0, 3 * m.period)
+        ref = train_reference.rhs_at(m, tau, y)
+        np.testing.assert_allclose(m.rhs_at(tau, y), ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
