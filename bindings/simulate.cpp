@@ -16,8 +16,11 @@ void register_simulate(py::module_& m) {
         SimulationResult r = without_gil([&](Interrupt* interrupt) { return simulate(model, o, interrupt); });
         const py::ssize_t n = r.dim, ns = r.nsamples, np = r.npoincare;
         return py::dict("t"_a = to_numpy(std::move(r.t), {ns}), "y"_a = to_numpy(std::move(r.y), {ns, n}),
-                        "force"_a = to_numpy(std::move(r.force), {ns}),
-                        "contact"_a = to_numpy(std::move(r.contact), {ns}),
+                        // One column per mesh for a train; the paper's pair keeps 1-D arrays.
+                        "force"_a = r.meshes == 1 ? to_numpy(std::move(r.force), {ns})
+                                                  : to_numpy(std::move(r.force), {ns, static_cast<py::ssize_t>(r.meshes)}),
+                        "contact"_a = r.meshes == 1 ? to_numpy(std::move(r.contact), {ns})
+                                                    : to_numpy(std::move(r.contact), {ns, static_cast<py::ssize_t>(r.meshes)}),
                         "poincare"_a = to_numpy(std::move(r.poincare), {np, n}),
                         "y_final"_a = to_numpy(std::move(r.y_final), {n}),
                         "status"_a = static_cast<int>(r.status), "message"_a = r.message,

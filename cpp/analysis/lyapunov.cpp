@@ -66,6 +66,53 @@ void householder_qr(double* X, int m, double* d) {
       for (int i = 0; i < N; ++i) X[c * N + i] = -X[c * N + i];
 }
 
+// The same at a size known at run time only (trains: 2 x coordinates).
+void householder_qr_dyn(double* X, int N, int m, double* d) {
+  std::vector<double> V(static_cast<size_t>(N * N)), tau(static_cast<size_t>(N));
+  for (int k = 0; k < m; ++k) {
+    const double* x = X + k * N;
+    double s = 0.0;
+    for (int i = k + 1; i < N; ++i) s += x[i] * x[i];
+    const double a = x[k];
+    double beta = a, t = 0.0;
+    if (s == 0.0) {
+      for (int i = k + 1; i < N; ++i) V[static_cast<size_t>(k * N + i)] = 0.0;
+    } else {
+      beta = std::sqrt(a * a + s);
+      if (a >= 0.0) beta = -beta;
+      const double inv = 1.0 / (a - beta);
+      for (int i = k + 1; i < N; ++i) V[static_cast<size_t>(k * N + i)] = x[i] * inv;
+      t = (beta - a) / beta;
+    }
+    V[static_cast<size_t>(k * N + k)] = 1.0;
+    tau[static_cast<size_t>(k)] = t;
+    d[k] = beta;
+    for (int c = k + 1; c < m; ++c) {
+      double* y = X + c * N;
+      double w = y[k];
+      for (int i = k + 1; i < N; ++i) w += V[static_cast<size_t>(k * N + i)] * y[i];
+      w *= t;
+      y[k] -= w;
+      for (int i = k + 1; i < N; ++i) y[i] -= w * V[static_cast<size_t>(k * N + i)];
+    }
+  }
+  // Q = H_0 ... H_{m-1} [I; 0], accumulated backwards: H_k touches rows >= k, and columns < k of
+  // the partial product are still unit vectors there.
+  for (int c = 0; c < m; ++c)
+    for (int i = 0; i < N; ++i) X[c * N + i] = i == c ? 1.0 : 0.0;
+  for (int k = m - 1; k >= 0; --k)
+    for (int c = k; c < m; ++c) {
+      double* y = X + c * N;
+      double w = 0.0;
+      for (int i = k; i < N; ++i) w += V[static_cast<size_t>(k * N + i)] * y[i];
+      w *= tau[static_cast<size_t>(k)];
+      for (int i = k; i < N; ++i) y[i] -= w * V[static_cast<size_t>(k * N + i)];
+    }
+  for (int c = 0; c < m; ++c)
+    if (d[c] < 0.0)
+      for (int i = 0; i < N; ++i) X[c * N + i] = -X[c * N + i];
+}
+
 }  // namespace
 
 void validate(const Model& model, const LyapunovOptions& o) {
@@ -108,13 +155,15 @@ LyapunovResult lyapunov_from(const Model& model, const double* y, long periods, 
   // capacity (bit for bit the dynamic-size result, no allocation). Several: the hand-written
   // fixed-size Householder QR below, which costs a fraction of Eigen's general one (that cost as
   // much as the whole period's propagator steps when run after every period).
+  // Other sizes (trains) take the run-time sized Householder QR, one or several exponents alike.
   constexpr int kMax = 6;
-  if (n > kMax) fail("lyapunov: state dimension above 6");
+  const bool fixed = n == 6 || n == 2;
   using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMax, kMax>;
-  Mat Phi(n, m), Q(n, m);
-  const Mat I = Mat::Identity(n, m);
-  Eigen::HouseholderQR<Mat> qr(n, m);
-  double diag[kMax];
+  Mat Phi(fixed ? n : 1, fixed ? m : 1), Q(fixed ? n : 1, fixed ? m : 1);
+  const Mat I = Mat::Identity(fixed ? n : 1, fixed ? m : 1);
+  Eigen::HouseholderQR<Mat> qr(fixed ? n : 1, fixed ? m : 1);
+  std::vector<double> diag_buf(static_cast<size_t>(std::max(n, kMax)));
+  double* diag = diag_buf.data();
   long k = 0;
   for (long j = 0; j < nren; ++j) {
     const long k1 = std::min(k + renormalize, periods);
@@ -123,7 +172,9 @@ LyapunovResult lyapunov_from(const Model& model, const double* y, long periods, 
     // Thin Q in place of the tangents; columns flipped so that R has a positive diagonal (the basis
     // then evolves continuously instead of flipping sign at random from one renormalisation to the
     // next).
-    if (m == 1) {
+    if (!fixed) {
+      householder_qr_dyn(yt, n, m, diag);
+    } else if (m == 1) {
       Phi = Eigen::Map<const Eigen::MatrixXd>(yt, n, m);
       qr.compute(Phi);
       Q = qr.householderQ() * I;

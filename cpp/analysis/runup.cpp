@@ -12,10 +12,10 @@ namespace {
 class Recorder final : public SampleSink {
  public:
   Recorder(RunupResult& r, int n) : r_(r), n_(n) {}
-  void sample(double t, const double* y, int mode, double kbar) override {
+  void sample(double t, const double* y, int mode, const double* kb) override {
     r_.t.push_back(offset + t);
     r_.y.insert(r_.y.end(), y, y + n_);
-    r_.force.push_back(model->mesh_force(y, mode, kbar));
+    r_.force.push_back(model->mesh_force(y, mode, kb[0]));
     r_.contact.push_back(static_cast<std::int8_t>(mode));
   }
   const Model* model = nullptr;
@@ -29,6 +29,7 @@ class Recorder final : public SampleSink {
 }  // namespace
 
 void validate(const Model& model, const RunupOptions& o) {
+  if (model.is_train()) fail("model: a run-up changes the paper pair's Omega and Pm period by period; a train has neither");
   if (o.Omega.empty()) fail("Omega must give at least one mesh period");
   if (o.Pm.size() != o.Omega.size()) fail("Pm must have one value per mesh period, like Omega");
   for (double w : o.Omega)

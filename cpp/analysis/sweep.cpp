@@ -30,7 +30,7 @@ class RangeSink final : public SampleSink {
   explicit RangeSink(int n)
       : lo_(static_cast<size_t>(n), std::numeric_limits<double>::infinity()),
         hi_(static_cast<size_t>(n), -std::numeric_limits<double>::infinity()) {}
-  void sample(double, const double* y, int, double) override { add(y); }
+  void sample(double, const double* y, int, const double*) override { add(y); }
   void add(const double* y) {
     for (size_t i = 0; i < lo_.size(); ++i) {
       lo_[i] = std::min(lo_[i], y[i]);

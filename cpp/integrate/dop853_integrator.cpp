@@ -77,7 +77,7 @@ class Dop853Integrator::Engine {
   Engine(int state_size, int tangent_columns) : state_dim(state_size), tangents(tangent_columns) {}
   virtual ~Engine() = default;
   const int state_dim, tangents;  // the shape it was built for
-  virtual void bind(HybridSystem* sys, const double* offsets, int nroots, int w) = 0;
+  virtual void bind(HybridSystem* sys, const double* offsets, const int* components, int nroots) = 0;
   virtual void restart(double t0, const double* y0) = 0;
   virtual Advance advance(double t_out, double t_stop, const int* dirs) = 0;
   virtual const double* y() const = 0;
@@ -109,11 +109,24 @@ class Stepper final : public Dop853Integrator::Engine {
     out_ = y_;
   }
 
-  void bind(HybridSystem* sys, const double* offsets, int nroots, int w) override {
+  void bind(HybridSystem* sys, const double* offsets, const int* components, int nroots) override {
     sys_ = sys;
     nroots_ = nroots;
-    w_ = w;
-    for (int i = 0; i < nroots; ++i) c_[i] = offsets[i];
+    // The roots grouped by the component they watch (the paper's pair: both on w3), in order.
+    ncomp_ = 0;
+    for (int i = 0; i < nroots; ++i) {
+      c_[i] = offsets[i];
+      int g = 0;
+      while (g < ncomp_ && comp_[g] != components[i]) ++g;
+      if (g == ncomp_) {
+        comp_[ncomp_] = components[i];
+        comp_first_[ncomp_] = i;
+        comp_count_[ncomp_] = 0;
+        ++ncomp_;
+      }
+      ++comp_count_[g];
+    }
+    w_ = ncomp_ > 0 ? comp_[0] : 0;
     stats = {};
     rejected = 0;
     dense = 0;
@@ -121,8 +134,12 @@ class Stepper final : public Dop853Integrator::Engine {
     h_ = 0.0;  // a new problem: the first step is estimated again
     for (auto& row : h_piece_)
       for (double& h : row) h = 0.0;
-    const Stiffness::Kind kind = sys->model().stiffness().kind();
-    kb_per_piece_ = kind == Stiffness::Kind::constant || kind == Stiffness::Kind::rectangular;
+    const Model& model = sys->model();
+    kb_per_piece_ = true;
+    for (int m = 0; m < model.n_meshes(); ++m) {
+      const Stiffness::Kind kind = model.stiffness(m).kind();
+      kb_per_piece_ = kb_per_piece_ && (kind == Stiffness::Kind::constant || kind == Stiffness::Kind::rectangular);
+    }
     cached_piece_ = -1;
   }
 
@@ -174,20 +191,45 @@ class Stepper final : public Dop853Integrator::Engine {
     } else {
       const Model& m = sys_->model();
       const int mode = sys_->mode;
-      double kb;
+      if (!m.is_train()) {
+        double kb;
+        if (kb_per_piece_) {
+          if (sys_->piece != cached_piece_ || mode != cached_mode_) {
+            cached_kb_[0] = sys_->kbar(t);
+            cached_piece_ = sys_->piece;
+            cached_mode_ = mode;
+            if constexpr (NT > 0) m.jacobian(J_, mode, cached_kb_[0]);
+          }
+          kb = cached_kb_[0];
+        } else {
+          kb = sys_->kbar(t);
+          if constexpr (NT > 0) m.jacobian(J_, mode, kb);
+        }
+        m.pair_rhs(t, y, dy, mode, kb);
+        tangents(y, dy);
+        return;
+      }
+      double kb_now[kMaxMeshes];
+      const double* kb = cached_kb_;
       if (kb_per_piece_) {
         if (sys_->piece != cached_piece_ || mode != cached_mode_) {
-          cached_kb_ = sys_->kbar(t);
+          sys_->kbars(t, cached_kb_);
           cached_piece_ = sys_->piece;
           cached_mode_ = mode;
           if constexpr (NT > 0) m.jacobian(J_, mode, cached_kb_);
         }
-        kb = cached_kb_;
       } else {
-        kb = sys_->kbar(t);
+        sys_->kbars(t, kb_now);
+        kb = kb_now;
         if constexpr (NT > 0) m.jacobian(J_, mode, kb);
       }
       m.rhs(t, y, dy, mode, kb);
+      tangents(y, dy);
+    }
+  }
+
+  void tangents(const double* y, double* dy) {
+    if constexpr (N != 0) {
       if constexpr (NT > 0) {
         // Column c of dPhi as a combination of the columns of J (column-major, NS x NS): whole
         // columns vectorise, where row-times-column products would need horizontal sums.
@@ -221,7 +263,7 @@ class Stepper final : public Dop853Integrator::Engine {
   Advance take_root() {
     interpolate(root_theta_, yt_);
     std::swap(y_, yt_);
-    y_[w_] = c_[root_index_];  // exactly on the boundary: the root's own value there is 0
+    y_[root_comp_] = c_[root_index_];  // exactly on the boundary: the root's own value there is 0
     t_ = root_t_;
     root_pending_ = false;
     have_step_ = false;
@@ -297,7 +339,7 @@ class Stepper final : public Dop853Integrator::Engine {
   void step_portable(double t_stop, const int* dirs, long& attempts) {
     using namespace dp;
     const int n = a_.size();
-    double& h_kind = h_piece_[sys_->mode + 1][std::min(std::max(sys_->piece, 0), kPieceKinds - 1)];
+    double& h_kind = h_piece_[branch_of(sys_->mode, 0) + 1][std::min(std::max(sys_->piece, 0), kPieceKinds - 1)];
     if (fsal_) {
       std::swap(k_[0], k_[12]);  // the last step's end derivative starts this one
     } else {
@@ -443,19 +485,22 @@ class Stepper final : public Dop853Integrator::Engine {
       yt[i] = y[i] + h * (a15_0 * k[0][i] + a15_5 * k[5][i] + a15_6 * k[6][i] + a15_7 * k[7][i] +
                           a15_8 * k[8][i] + a15_12 * k[12][i] + a15_13 * k[13][i] + a15_14 * k[14][i]);
     rhs(t + c15 * h, yt, k[15]);
-    // The coefficients for w3 alone, searched by the event location; every other interpolation
-    // goes through interpolate()'s weights.
-    const int w = w_;
-    const double ydiff = y_[w] - y[w], bspl = h * k[0][w] - ydiff;
-    rcw_[0] = y[w];
-    rcw_[1] = ydiff;
-    rcw_[2] = bspl;
-    rcw_[3] = ydiff - h * k[12][w] - bspl;
-    for (int r = 0; r < 4; ++r) {
-      const double* d = kD[r];
-      rcw_[4 + r] = h * (d[0] * k[0][w] + d[1] * k[5][w] + d[2] * k[6][w] + d[3] * k[7][w] + d[4] * k[8][w] +
+    // The coefficients of the watched components alone (w3 for the paper's pair), searched by the
+    // event location; every other interpolation goes through interpolate()'s weights.
+    for (int g = 0; g < std::max(ncomp_, 1); ++g) {
+      const int w = ncomp_ > 0 ? comp_[g] : w_;
+      double* rc = rcw_[g];
+      const double ydiff = y_[w] - y[w], bspl = h * k[0][w] - ydiff;
+      rc[0] = y[w];
+      rc[1] = ydiff;
+      rc[2] = bspl;
+      rc[3] = ydiff - h * k[12][w] - bspl;
+      for (int r = 0; r < 4; ++r) {
+        const double* d = kD[r];
+        rc[4 + r] = h * (d[0] * k[0][w] + d[1] * k[5][w] + d[2] * k[6][w] + d[3] * k[7][w] + d[4] * k[8][w] +
                          d[5] * k[9][w] + d[6] * k[10][w] + d[7] * k[11][w] + d[8] * k[12][w] + d[9] * k[13][w] +
                          d[10] * k[14][w] + d[11] * k[15][w]);
+      }
     }
     dense_ready_ = true;
     ++dense;
@@ -492,15 +537,27 @@ class Stepper final : public Dop853Integrator::Engine {
   // The first crossing of a watched boundary in the accepted step (dop853_events.hpp); the dense
   // output is built only when the end data leave one possible.
   void find_event(const int* dirs) {
-    const dop853_events::StepEnds ends{told_, hold_, yold_[w_], y_[w_], k_[0][w_], k_[12][w_]};
-    const dop853_events::Crossing first = dop853_events::first_crossing(ends, c_, dirs, nroots_, [this] {
-      ensure_dense();
-      return static_cast<const double*>(rcw_);
-    });
+    dop853_events::Crossing first;
+    int first_comp = w_;
+    for (int g = 0; g < ncomp_; ++g) {
+      const int w = comp_[g], r0 = comp_first_[g];
+      const dop853_events::StepEnds ends{told_, hold_, yold_[w], y_[w], k_[0][w], k_[12][w]};
+      const dop853_events::Crossing c =
+          dop853_events::first_crossing(ends, c_ + r0, dirs + r0, comp_count_[g], [this, g] {
+            ensure_dense();
+            return static_cast<const double*>(rcw_[g]);
+          });
+      if (c.index >= 0 && c.theta < first.theta) {
+        first = c;
+        first.index += r0;
+        first_comp = w;
+      }
+    }
     if (first.index < 0) return;
     root_pending_ = true;
     root_theta_ = first.theta;
     root_index_ = first.index;
+    root_comp_ = first_comp;
     root_dir_ = first.dir;
     root_t_ = first.theta >= 1.0 ? t_ : told_ + first.theta * hold_;
     if (root_t_ > t_) root_t_ = t_;
@@ -508,7 +565,8 @@ class Stepper final : public Dop853Integrator::Engine {
 
   Arrays<N> a_;
   double* k_[dp::kStages];
-  double rcw_[dp::kDense] = {};  // w3's coefficients r0..r7 of the continuous extension
+  // The watched components' coefficients r0..r7 of the continuous extension (w3's for the pair).
+  double rcw_[kMaxMeshes][dp::kDense] = {};
   double* y_;     // state at t_
   double* y1_;    // the step's new state (then rotated into y_)
   double* yold_;  // state at the start of the last step
@@ -525,15 +583,18 @@ class Stepper final : public Dop853Integrator::Engine {
   static constexpr int kPieceKinds = 8;
   double h_piece_[3][kPieceKinds] = {};
   bool fsal_ = false, have_step_ = false, dense_ready_ = false, started_ = false;
-  int nroots_ = 0, w_ = 0;
-  double c_[HybridSystem::kMaxRoots] = {0.0, 0.0};
+  int nroots_ = 0, w_ = 0, root_comp_ = 0;
+  double c_[HybridSystem::kMaxRoots] = {};
+  // Watched components: each one's roots are consecutive, comp_first_[g] .. + comp_count_[g].
+  int ncomp_ = 0;
+  int comp_[kMaxMeshes] = {}, comp_first_[kMaxMeshes] = {}, comp_count_[kMaxMeshes] = {};
   bool root_pending_ = false;
   double root_t_ = 0.0, root_theta_ = 0.0;
   int root_index_ = -1, root_dir_ = 0;
   // The stiffness value (and for tangents the Jacobian) of the current piece and branch.
   bool kb_per_piece_ = false;
   int cached_piece_ = -1, cached_mode_ = 0;
-  double cached_kb_ = 0.0;
+  double cached_kb_[kMaxMeshes] = {};
   alignas(64) double J_[NS > 0 ? NS * NS : 1] = {};
 };
 
@@ -566,12 +627,17 @@ Dop853Integrator::~Dop853Integrator() = default;
 void Dop853Integrator::bind(HybridSystem* system) {
   if (!engine_ || engine_->state_dim != system->n() || engine_->tangents != system->ntangent())
     engine_ = make_engine(opt_, system->n(), system->ntangent());
-  // The event location works on the dense output of one component: the root functions are
-  // w3 - c_i, with the offsets c_i the system declares.
+  // The event location works on the dense output of single components: the root functions are
+  // y[component_i] - c_i, with the components and offsets c_i the system declares.
   const int nroots = system->nroots();
+  nroots_ = nroots;
   double offsets[HybridSystem::kMaxRoots];
-  for (int i = 0; i < HybridSystem::kMaxRoots; ++i) offsets[i] = HybridSystem::root_offset(i);
-  engine_->bind(system, offsets, nroots, system->model().w3_index());
+  int components[HybridSystem::kMaxRoots];
+  for (int i = 0; i < nroots; ++i) {
+    offsets[i] = system->root_offset(i);
+    components[i] = system->root_component(i);
+  }
+  engine_->bind(system, offsets, components, nroots);
 }
 
 void Dop853Integrator::restart(double t0, const double* y0) {

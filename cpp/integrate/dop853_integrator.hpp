@@ -25,8 +25,9 @@ class Dop853Integrator final : public Integrator {
   // Storage is (re)allocated only when the system size changes; counters restart from zero.
   void bind(HybridSystem* system) override;
   void restart(double t0, const double* y0) override;
+  // Reads the bound system's nroots() directions, no more.
   void set_root_directions(const int* dirs) override {
-    for (int i = 0; i < HybridSystem::kMaxRoots; ++i) dirs_[i] = dirs ? dirs[i] : 0;
+    for (int i = 0; i < HybridSystem::kMaxRoots; ++i) dirs_[i] = (dirs && i < nroots_) ? dirs[i] : 0;
   }
   Advance advance(double t_out, double t_stop) override;
   const double* y() const override;
@@ -45,7 +46,8 @@ class Dop853Integrator final : public Integrator {
  private:
   IntegratorOptions opt_;
   std::unique_ptr<Engine> engine_;
-  int dirs_[HybridSystem::kMaxRoots] = {0, 0};
+  int dirs_[HybridSystem::kMaxRoots] = {};
+  int nroots_ = 0;
 };
 
 }  // namespace gearcore

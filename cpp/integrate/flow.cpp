@@ -71,9 +71,18 @@ double Flow::time_at(long k, double phase) const {
 }
 
 void Flow::set_directions() {
-  // Only the crossings that change the branch are watched.
+  // Only the crossings that change a mesh's branch are watched; its roots come in pairs (drive
+  // flank boundary, back flank boundary).
   static const int drive[2] = {-1, 0}, separated[2] = {1, -1}, back[2] = {0, 1};
-  integ_->set_root_directions(sys_.mode == kDriveContact ? drive : sys_.mode == kBackContact ? back : separated);
+  int dirs[HybridSystem::kMaxRoots] = {};
+  const int nr = model_->n_roots();
+  for (int r = 0; r + 1 < nr; r += 2) {
+    const int b = branch_of(sys_.mode, model_->root_mesh(r));
+    const int* d = b == kDriveContact ? drive : b == kBackContact ? back : separated;
+    dirs[r] = d[0];
+    dirs[r + 1] = d[1];
+  }
+  integ_->set_root_directions(dirs);
 }
 
 void Flow::reset(double t0, const double* y0, const double* tangent0) {
@@ -95,18 +104,23 @@ void Flow::reset(double t0, const double* y0, const double* tangent0) {
   sys_.period = static_cast<long>(std::floor(ph));
   double phase = sys_.phase(t0);
   if (phase < 0.0) phase = 0.0;
-  sys_.piece = model_->stiffness().piece_at(phase);
+  sys_.piece = model_->piece_at(phase);
   sys_.mode = model_->mode_from_state(y_.data());
-  const int w = model_->w3_index();
-  if (sys_.mode == kSeparated && model_->params().backlash && y_[static_cast<size_t>(w + 1)] == 0.0 &&
-      std::fabs(y_[static_cast<size_t>(w)]) == 1.0) {
+  for (int m = 0; m < model_->n_meshes(); ++m) {
+    const int w = model_->mesh_index(m);
+    const double c = model_->half_backlash(m);
+    if (branch_of(sys_.mode, m) != kSeparated || !model_->mesh_backlash(m) || y_[static_cast<size_t>(w + 1)] != 0.0 ||
+        std::fabs(y_[static_cast<size_t>(w)]) != c)
+      continue;
     // At rest exactly on a contact boundary the branch is the one the acceleration leads into:
-    // the root finder cannot see a crossing that begins at its own zero.
+    // the root finder cannot see a crossing that begins at its own zero. A separated mesh exerts
+    // no stiffness force, so any stiffness value gives the acceleration.
     std::vector<double> dy(static_cast<size_t>(n));
-    model_->rhs(t0, y_.data(), dy.data(), kSeparated, 1.0);
+    const std::vector<double> ones(static_cast<size_t>(model_->n_meshes()), 1.0);
+    model_->rhs(t0, y_.data(), dy.data(), sys_.mode, ones.data());
     const double a = dy[static_cast<size_t>(w + 1)], side = y_[static_cast<size_t>(w)];
-    if (side > 0.0 && a > 0.0) sys_.mode = kDriveContact;
-    if (side < 0.0 && a < 0.0) sys_.mode = kBackContact;
+    if (side > 0.0 && a > 0.0) sys_.mode = with_branch(sys_.mode, m, kDriveContact);
+    if (side < 0.0 && a < 0.0) sys_.mode = with_branch(sys_.mode, m, kBackContact);
   }
   impacts_ = 0;
   entries_[0] = entries_[1] = entries_[2] = 0;
@@ -144,13 +158,13 @@ void Flow::restart_here() {
 }
 
 double Flow::next_boundary_time() const {
-  const Stiffness& s = model_->stiffness();
+  const Model& s = *model_;
   if (sys_.piece + 1 >= s.n_pieces()) return time_at(sys_.period + 1, 0.0);
   return time_at(sys_.period, s.boundary(sys_.piece + 1));
 }
 
 void Flow::cross_boundary() {
-  const Stiffness& s = model_->stiffness();
+  const Model& s = *model_;
   ++sys_.piece;
   if (sys_.piece >= s.n_pieces()) {
     sys_.piece = 0;
@@ -164,15 +178,15 @@ void Flow::cross_boundary() {
 }
 
 void Flow::handle_root(const Advance& a) {
-  const int w = model_->w3_index();
-  y_[static_cast<size_t>(w)] = a.root_index == 0 ? 1.0 : -1.0;  // exactly on the boundary
-  int mode;
-  if (a.root_index == 0) mode = a.root_dir > 0 ? kDriveContact : kSeparated;
-  else mode = a.root_dir < 0 ? kBackContact : kSeparated;
-  if (mode == sys_.mode) return;
-  sys_.mode = mode;
+  const int r = a.root_index, m = model_->root_mesh(r);
+  y_[static_cast<size_t>(model_->root_component(r))] = model_->root_offset(r);  // exactly on the boundary
+  int b;
+  if (r % 2 == 0) b = a.root_dir > 0 ? kDriveContact : kSeparated;
+  else b = a.root_dir < 0 ? kBackContact : kSeparated;
+  if (b == branch_of(sys_.mode, m)) return;
+  sys_.mode = with_branch(sys_.mode, m, b);
   ++impacts_;
-  ++entries_[mode + 1];
+  ++entries_[b + 1];
   set_directions();
   integ_->restart(t_, y_.data());
 }
@@ -195,9 +209,13 @@ void Flow::run_to(double t_end, const double* times, int ntimes, SampleSink* sin
   if (ptab_) return prop_run_to(t_end, times, ntimes, sink);
   int si = 0;
   const size_t N = static_cast<size_t>(sys_.size());
+  double kb[kMaxMeshes];
   auto emit_until = [&](double t) {
     while (si < ntimes && times[si] <= t + tiny(t)) {
-      if (sink) sink->sample(times[si], y_.data(), sys_.mode, sys_.kbar(t_));
+      if (sink) {
+        sys_.kbars(t_, kb);
+        sink->sample(times[si], y_.data(), sys_.mode, kb);
+      }
       ++si;
     }
   };
@@ -215,7 +233,10 @@ void Flow::run_to(double t_end, const double* times, int ntimes, SampleSink* sin
       t_ = a.t;
       check_bound();
       if (a.kind == Advance::output) {
-        if (sink) sink->sample(times[si], y_.data(), sys_.mode, sys_.kbar(t_));
+        if (sink) {
+          sys_.kbars(t_, kb);
+          sink->sample(times[si], y_.data(), sys_.mode, kb);
+        }
         ++si;
       } else if (a.kind == Advance::root) {
         handle_root(a);

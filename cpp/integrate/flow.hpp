@@ -12,11 +12,12 @@
 
 namespace gearcore {
 
-// Receives the state at requested sample times.
+// Receives the state at requested sample times, with the contact branches (mode code) and every
+// mesh's stiffness value there.
 class SampleSink {
  public:
   virtual ~SampleSink() = default;
-  virtual void sample(double t, const double* y, int mode, double kbar) = 0;
+  virtual void sample(double t, const double* y, int mode, const double* kb) = 0;
 };
 
 std::unique_ptr<Integrator> make_integrator(const IntegratorOptions& options);

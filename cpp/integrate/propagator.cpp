@@ -99,7 +99,7 @@ void fill(PropagatorTable& P, const IntegratorOptions& o) {
   HybridSystem sys;
   sys.bind(&model, n);
   integ.bind(&sys);
-  const int dirs[2] = {0, 0};
+  const int dirs[HybridSystem::kMaxRoots] = {};
   integ.set_root_directions(dirs);
   const int w = model.w3_index();
   std::vector<double> y0(static_cast<size_t>(n * (n + 1)), 0.0);
@@ -206,6 +206,8 @@ size_t PropagatorTable::bytes() const {
 size_t PropagatorTable::hot_bytes() const { return sizeof(double) * (E.size() + S.size()); }
 
 bool same_model(const Model& a, const Model& b) {
+  // Trains are never tabulated (build_propagator refuses them): one train object is one model.
+  if (a.is_train() || b.is_train()) return a.train() == b.train();
   const ModelParams &p = a.params(), &q = b.params();
   if (p.c11 != q.c11 || p.c22 != q.c22 || p.c33 != q.c33 || p.k11 != q.k11 || p.k22 != q.k22 ||
       p.mass_ratio1 != q.mass_ratio1 || p.mass_ratio2 != q.mass_ratio2 || p.Pm != q.Pm || p.Pa != q.Pa ||
@@ -231,6 +233,8 @@ std::shared_ptr<const PropagatorTable> build_propagator(const Model& model, cons
   }
   if (!(o.rtol > 0.0) || !(o.atol > 0.0) || !std::isfinite(o.rtol) || !std::isfinite(o.atol))
     refuse("rtol and atol must be positive and finite");
+  if (model.is_train())
+    refuse_model("the transition tables cover the paper's single pair; a train of meshes integrates with dop853");
   const auto t0 = std::chrono::steady_clock::now();
   auto P = std::make_shared<PropagatorTable>();
   P->model = std::make_unique<Model>(model);
@@ -530,7 +534,10 @@ void Flow::prop_run_to(double t_end, const double* times, int ntimes, SampleSink
   };
   auto emit_until = [&](double t) {
     while (si < ntimes && times[si] <= t + tiny(t)) {
-      if (sink) sink->sample(times[si], y_.data(), sys_.mode, kbar_at(t_));
+      if (sink) {
+        const double kb = kbar_at(t_);
+        sink->sample(times[si], y_.data(), sys_.mode, &kb);
+      }
       ++si;
     }
   };
@@ -556,7 +563,10 @@ void Flow::prop_run_to(double t_end, const double* times, int ntimes, SampleSink
       const double t_lim = std::isnan(uc) ? t_stop : prop_time(uc);
       while (si < ntimes && times[si] < t_stop - tiny(t_stop) && times[si] < t_lim) {
         prop_eval(sys_.mode + 1, prop_u(times[si]), pz_.data(), pbuf_.data(), pmat_.data());
-        if (sink) sink->sample(times[si], pbuf_.data(), sys_.mode, kbar_at(times[si]));
+        if (sink) {
+          const double kb = kbar_at(times[si]);
+          sink->sample(times[si], pbuf_.data(), sys_.mode, &kb);
+        }
         ++si;
       }
       if (std::isnan(uc)) break;

@@ -22,8 +22,11 @@ enum class Status : int { success = 0, diverged = 1 };
 struct SimulationResult {
   std::vector<double> t;         // nsamples
   std::vector<double> y;         // nsamples x dim, row-major
-  std::vector<double> force;     // nsamples, nondimensional mesh force c33 w3' + kbar f(w3)
-  std::vector<std::int8_t> contact;  // nsamples: +1 drive flank, 0 separated, -1 back flank
+  // nsamples x meshes row-major: nondimensional mesh force c33 w3' + kbar f(w3) (a train: each
+  // mesh's c q_i' + kbar f(q_i)), and its branch, +1 drive flank, 0 separated, -1 back flank.
+  std::vector<double> force;
+  std::vector<std::int8_t> contact;
+  int meshes = 1;
   std::vector<double> poincare;  // periods x dim, state at phase 0 of each recorded period
   std::vector<double> y_final;   // dim, state at the end
   int dim = 0;
@@ -38,7 +41,8 @@ struct SimulationResult {
 };
 
 // The default initial state: at rest with the mean static mesh deflection, w3 = 1 + Pm/mean(kbar)
-// with backlash (Pm/mean(kbar) without), every other component zero.
+// with backlash (Pm/mean(kbar) without), every other component zero; a train: at rest in its
+// static equilibrium with every mesh in drive contact at its mean stiffness.
 std::vector<double> default_initial_state(const Model& model);
 
 // Validates the options (InvalidArgument naming the option) before any integration.

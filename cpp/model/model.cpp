@@ -1,6 +1,7 @@
 // Validation and the state-independent Jacobian of the nondimensional gear model.
 #include "gearcore/model/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -42,6 +43,40 @@ Model::Model(const ModelParams& p, Stiffness stiffness) : p_(p), k_(std::move(st
   }
   amp_ = p.Pa + p.Ea * p.Omega * p.Omega;
   if (!std::isfinite(amp_)) throw InvalidArgument("Pa + Ea*Omega^2 overflows");
+  dim_ = 2 * p.dof;
+}
+
+Model::Model(const TrainParams& p, std::vector<Stiffness> stiffness)
+    : k_(stiffness.empty() ? Stiffness::constant(1.0) : stiffness.front()) {
+  train_ = make_train(p, std::move(stiffness));
+  p_.Omega = p.Omega;
+  p_.backlash = !train_->root_mesh.empty();
+  dim_ = 2 * p.n;
+  const bool one_cosine = p.forcing.empty() || (p.forcing.size() == 1 && p.forcing[0].order == 1 && !train_->has_sin[0]);
+  if (p.n <= 4 && p.meshes.size() == 1 && one_cosine) {
+    const TrainMesh& me = p.meshes[0];
+    compact_.n = p.n;
+    compact_.coordinate = me.coordinate;
+    compact_.backlash = me.backlash;
+    compact_.beta = me.half_backlash;
+    compact_.damping = me.damping;
+    for (int i = 0; i < p.n; ++i) {
+      compact_.f0[i] = p.f0[static_cast<size_t>(i)];
+      compact_.g[i] = me.gain[static_cast<size_t>(i)];
+      if (!p.forcing.empty()) compact_.fc[i] = p.forcing[0].cos[static_cast<size_t>(i)];
+      for (int j = 0; j < p.n; ++j) {
+        compact_.A[i * p.n + j] = p.A[static_cast<size_t>(i * p.n + j)];
+        compact_.B[i * p.n + j] = p.B[static_cast<size_t>(i * p.n + j)];
+      }
+    }
+  }
+}
+
+int Model::piece_at(double phase) const {
+  if (!train_) return k_.piece_at(phase);
+  const auto& b = train_->bounds;
+  const int i = static_cast<int>(std::upper_bound(b.begin(), b.end(), phase) - b.begin()) - 1;
+  return std::max(0, std::min(i, n_pieces() - 1));
 }
 
 void Model::check_state(const std::vector<double>& y, const char* name) const {
@@ -60,6 +95,19 @@ void Model::check_state(const std::vector<double>& y, const char* name) const {
 }
 
 int Model::mode_from_state(const double* y) const {
+  if (train_) {
+    int mode = 0, p3 = 1;
+    for (int m = 0; m < n_meshes(); ++m, p3 *= 3) {
+      const TrainMesh& me = train_->p.meshes[static_cast<size_t>(m)];
+      int b = kDriveContact;
+      if (me.backlash) {
+        const double w = y[2 * me.coordinate], v = y[2 * me.coordinate + 1], c = me.half_backlash;
+        b = (w > c || (w == c && v > 0.0)) ? kDriveContact : (w < -c || (w == -c && v < 0.0)) ? kBackContact : kSeparated;
+      }
+      mode += b * p3;
+    }
+    return mode;
+  }
   if (!p_.backlash) return kDriveContact;
   const double w = y[w3_index()], v = y[w3_index() + 1];
   if (w > 1.0 || (w == 1.0 && v > 0.0)) return kDriveContact;
@@ -67,10 +115,33 @@ int Model::mode_from_state(const double* y) const {
   return kSeparated;
 }
 
-void Model::jacobian(double* J, int mode, double kbar) const {
+void Model::jacobian(double* J, int mode, const double* kb) const {
   const int n = dim();
   for (int i = 0; i < n * n; ++i) J[i] = 0.0;
   auto at = [J, n](int row, int col) -> double& { return J[row + n * col]; };
+  if (train_) {
+    const TrainParams& t = train_->p;
+    const int q = t.n;
+    for (int i = 0; i < q; ++i) {
+      at(2 * i, 2 * i + 1) = 1.0;
+      for (int j = 0; j < q; ++j) {
+        at(2 * i + 1, 2 * j) = -t.B[static_cast<size_t>(i * q + j)];
+        at(2 * i + 1, 2 * j + 1) = -t.A[static_cast<size_t>(i * q + j)];
+      }
+    }
+    for (int m = 0; m < n_meshes(); ++m) {
+      const TrainMesh& me = t.meshes[static_cast<size_t>(m)];
+      const double slope = (!me.backlash || branch_of(mode, m) != kSeparated) ? kb[m] : 0.0;
+      const int c = me.coordinate;
+      for (int i = 0; i < q; ++i) {
+        const double g = me.gain[static_cast<size_t>(i)];
+        at(2 * i + 1, 2 * c) -= g * slope;
+        at(2 * i + 1, 2 * c + 1) -= g * me.damping;
+      }
+    }
+    return;
+  }
+  const double kbar = kb[0];
   const double ks = kbar * dead_zone_slope(mode);  // dFn/dw3
   const double cs = p_.c33;                        // dFn/dw3'
   if (p_.dof == 1) {
@@ -103,6 +174,7 @@ void Model::jacobian(double* J, int mode, double kbar) const {
 }
 
 double Model::jacobian_trace() const {
+  if (train_) return train_->trace;
   if (p_.dof == 1) return -p_.c33;
   return -(p_.c11 + p_.c22 + (1.0 + p_.mass_ratio1 + p_.mass_ratio2) * p_.c33);
 }

@@ -21,7 +21,7 @@ namespace {
 
 struct Recorder : SampleSink {
   std::vector<double> t, x, v;
-  void sample(double ts, const double* y, int, double) override {
+  void sample(double ts, const double* y, int, const double*) override {
     t.push_back(ts);
     x.push_back(y[0]);
     v.push_back(y[1]);
