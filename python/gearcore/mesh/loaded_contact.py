@@ -179,7 +179,9 @@ def loaded_contact(pair, load=None, points=360, *, pinion_relief=(), gear_relief
         roll1[out] = np.where(before, ext["pinion_roll"], g1["tip_roll"])
         roll2[out] = np.where(before, g2["tip_roll"], ext["gear_roll"])
     valid = np.isfinite(gap)
-    tooth = cyc[:, None] + np.arange(slots)[None, :] - 1                    # meshing index of each pair
+    # Meshing index of each pair: slot 1 at cycle c is the pair that entered at its start (tooth c
+    # of each gear in meshing order); a pair moves one slot up per cycle, so slot k holds c - k + 1.
+    tooth = cyc[:, None] - np.arange(slots)[None, :] + 1
 
     # Compliances of every candidate pair (m/N).
     comp = {}
