@@ -77,9 +77,15 @@ class ToothFEM:
         True (default): the tooth on the annulus, clamped at the bore. False: the tooth alone,
         clamped on the chord between its two root points (y = y_D), the energy method's cantilever;
         the difference of the two is the body's (foundation) deflection as Sainsot et al. define it.
+    crack : (depth, angle_deg), optional
+        A root crack in the loaded (right) flank's fillet, as a slit: from the fillet point where
+        the flank's tangent makes 30 degrees with the centreline, ``depth`` (m) along the direction
+        (-sin v, -cos v), v = angle_deg from the centreline. The slit is a thin wedge whose mouth
+        spans the two fillet samples beside the start (about depth/40 wide) and whose faces meet
+        at the crack tip; the mesh is refined to ``h_tooth``/8 along it.
     """
 
-    def __init__(self, gear, h_tooth, h_body, plane="stress", profile_points=60, body=True):
+    def __init__(self, gear, h_tooth, h_body, plane="stress", profile_points=60, body=True, crack=None):
         import gmsh
         from skfem import MeshTri
 
@@ -94,6 +100,9 @@ class ToothFEM:
         tau_tip = g.beta_at_radius(g.ra)
         tau = np.linspace(g.tau_c, tau_tip, profile_points)
         inv = np.array([g.involute_real(t) for t in tau])
+        slit = None
+        if crack is not None:
+            slit = self._crack_slit(crack, profile_points)
 
         # gmsh's interruptible mode sets SIGINT to SIG_DFL and (4.15) never restores it: a later
         # Ctrl-C would kill the process instead of raising KeyboardInterrupt. Keep Python's handler.
@@ -112,16 +121,28 @@ class ToothFEM:
             def pts_of(arr, sign):
                 return [geo.addPoint(sign * x, y, 0.0) for x, y in arr]
 
-            right_f = pts_of(fil, 1.0)
-            right_i = [right_f[-1]] + pts_of(inv[1:], 1.0)
+            crack_curves = []
+            if slit is None:
+                right_f = pts_of(fil, 1.0)
+                c_fr = [geo.addSpline(right_f)]
+                form = right_f[-1]
+            else:
+                lo, tip_xy, hi = slit
+                below = pts_of(lo, 1.0)
+                above = pts_of(hi, 1.0)
+                right_f = below   # right_f[0] is the root point
+                ct = geo.addPoint(tip_xy[0], tip_xy[1], 0.0)
+                crack_curves = [geo.addLine(below[-1], ct), geo.addLine(ct, above[0])]
+                c_fr = [geo.addSpline(below)] + crack_curves + [geo.addSpline(above)]
+                form = above[-1]
+            right_i = [form] + pts_of(inv[1:], 1.0)
             left_f = pts_of(fil, -1.0)
             left_i = [left_f[-1]] + pts_of(inv[1:], -1.0)
-            c_fr = geo.addSpline(right_f)
             c_ir = geo.addSpline(right_i)
             c_tip = geo.addCircleArc(right_i[-1], centre, left_i[-1])
             c_il = geo.addSpline(left_i[::-1])
             c_fl = geo.addSpline(left_f[::-1])
-            tooth_curves = [c_fr, c_ir, c_tip, c_il, c_fl]
+            tooth_curves = c_fr + [c_ir, c_tip, c_il, c_fl]
             if body:
                 # Root circle the long way round, left root point to right one, in arcs < pi.
                 tf = g.theta_f
@@ -149,7 +170,21 @@ class ToothFEM:
             fd.setNumber(thr, "SizeMax", h_body)
             fd.setNumber(thr, "DistMin", 0.5 * g.m)
             fd.setNumber(thr, "DistMax", 0.5 * g.m + 10.0 * h_body)
-            fd.setAsBackgroundMesh(thr)
+            background = thr
+            if crack_curves:
+                # The crack tip's singular field needs small elements along the slit.
+                dc = fd.add("Distance")
+                fd.setNumbers(dc, "CurvesList", crack_curves)
+                fd.setNumber(dc, "Sampling", 400)
+                tc = fd.add("Threshold")
+                fd.setNumber(tc, "InField", dc)
+                fd.setNumber(tc, "SizeMin", h_tooth / 8.0)
+                fd.setNumber(tc, "SizeMax", h_body)
+                fd.setNumber(tc, "DistMin", 0.25 * h_tooth)
+                fd.setNumber(tc, "DistMax", 4.0 * h_tooth)
+                background = fd.add("Min")
+                fd.setNumbers(background, "FieldsList", [thr, tc])
+            fd.setAsBackgroundMesh(background)
             for opt in ("Mesh.MeshSizeExtendFromBoundary", "Mesh.MeshSizeFromPoints",
                         "Mesh.MeshSizeFromCurvature"):
                 gmsh.option.setNumber(opt, 0)
@@ -177,6 +212,30 @@ class ToothFEM:
                                 lambda x, y: np.hypot(x, y) > g.rf)
         self.n_dofs = self.solver.n_dofs
         self.n_elements = self.solver.n_elements
+
+    def _crack_slit(self, crack, profile_points):
+        """(fillet points root -> mouth, crack tip (x, y), fillet points mouth -> form circle) of the
+        slit, from the reference fillet (independent of the package's crack model)."""
+        g = self.g
+        depth, angle = float(crack[0]), math.radians(float(crack[1]))
+        gam = np.linspace(math.pi / 2.0, g.alpha, 40 * profile_points)
+        fil = np.array([g.fillet_real(t) for t in gam])
+        slope = np.degrees(np.arctan2(np.gradient(fil[:, 0]), np.gradient(fil[:, 1])))
+        i = int(np.argmin(np.abs(np.abs(slope) - 30.0)))
+        start = fil[i]
+        tip = start + depth * np.array([-math.sin(angle), -math.cos(angle)])
+        # The mouth: the fillet samples about depth/80 either side of the start.
+        arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(fil, axis=0).T))])
+        half = depth / 80.0
+        i_lo = int(np.searchsorted(arc, arc[i] - half))
+        i_hi = int(np.searchsorted(arc, arc[i] + half))
+        step = max(1, (40 * profile_points) // profile_points)
+        n = fil.shape[0]
+        lo = fil[sorted(set(range(0, i_lo, step)) | {i_lo})]
+        hi = fil[sorted(set(range(i_hi, n, step)) | {n - 1})]
+        if tip[0] <= 0.0 or tip[1] <= fil[0, 1]:
+            raise ValueError("crack: the slit leaves the tooth")
+        return lo, tip, hi
 
     def compliance_2d(self, beta, band=None):
         """Compliance (m^2/N, per unit thickness) along the contact normal for a unit force with

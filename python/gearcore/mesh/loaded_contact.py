@@ -144,6 +144,8 @@ def loaded_contact(pair, load=None, points=360, *, pinion_relief=(), gear_relief
     err1 = _errors("pinion_errors", pinion_errors, pair.pinion)
     err2 = _errors("gear_errors", gear_errors, pair.gear)
     flt = _faults(faults, pair)
+    if k_pair is not None and flt:
+        raise ValueError("pair_stiffness: the idealised pair takes no faults (they change the energy method's terms)")
     varies1 = (err1 is not None and not err1.is_uniform) or any(f.gear == "pinion" for f in flt)
     varies2 = (err2 is not None and not err2.is_uniform) or any(f.gear == "gear" for f in flt)
     n_cyc = excitation_cycles(pair, varies1, varies2) if cycles is None else _integer("cycles", cycles, minimum=1)

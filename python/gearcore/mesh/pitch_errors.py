@@ -64,7 +64,7 @@ class ToothErrors:
     Examples
     --------
     >>> e = ToothErrors(4, single_pitch=[1e-6, -1e-6, 2e-6, -2e-6])
-    >>> [round(p * 1e6, 9) for p in e.position]
+    >>> [float(round(p * 1e6, 9)) for p in e.position]
     [0.0, -1.0, 1.0, -1.0]
     """
 
