@@ -16,7 +16,9 @@ from .contact_result import LoadedContact
 from .loaded_contact import loaded_contact
 from .harris import HarrisMap, harris_map
 from .faults import RootCrack, Spall
+from .condition import condition_indicators, fm4, kurtosis, rms
 
 __all__ = ["MeshStiffness", "mesh_stiffness", "IsoStiffness", "iso6336_stiffness", "Stiffness", "paper_fit",
            "Relief", "ToothErrors", "iso1328_single_pitch_tolerance", "LoadedContact", "loaded_contact",
-           "HarrisMap", "harris_map", "RootCrack", "Spall"]
+           "HarrisMap", "harris_map", "RootCrack", "Spall",
+           "condition_indicators", "fm4", "kurtosis", "rms"]
