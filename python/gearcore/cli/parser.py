@@ -9,6 +9,7 @@ from ..model.modal import DEFAULTS
 from . import design
 from .analyses import _attractors, _basins, _floquet, _lyapunov, _regime_map, one_line_warnings
 from .common import finite, whole
+from .mesh_commands import add_mesh_commands
 from .commands import (_bifurcation, _continue, _demo, _keys, _kv, _paper, _preset, _simulate, _stiffness,
                        _verify)
 
@@ -154,6 +155,8 @@ def build_parser():
     p.add_argument("--out", default="out/stiffness", help="output folder")
     p.add_argument("--format", default="npz", choices=("npz", "csv", "netcdf"), help=_FORMAT_HELP)
     p.set_defaults(func=one_line_warnings("stiffness", _stiffness))
+
+    add_mesh_commands(sub, _CONFIG_HELP, one_line_warnings)
 
     p = sub.add_parser("simulate", help="response at one pinion speed: four-panel figure and arrays")
     p.add_argument("config", help=_CONFIG_HELP)

@@ -11,7 +11,7 @@ import math
 import re
 
 __all__ = ["INTEGER_RANGES", "check_bearings", "check_integer", "check_load", "check_ranges", "check_speed", "drive_key",
-           "pitch_line_speed"]
+           "pitch_line_speed", "contact_options"]
 
 # (least, largest) of each integer key; harmonics are also bounded by the points (Nyquist).
 INTEGER_RANGES = {
@@ -22,6 +22,11 @@ INTEGER_RANGES = {
     # evaluation of the model, and past some hundreds the Chebyshev waveform is the better choice.
     ("mesh", "points"): (2, 2**62),
     ("mesh", "harmonics"): (0, 1000),
+    ("mesh_errors", "pinion_grade"): (1, 11),
+    ("mesh_errors", "gear_grade"): (1, 11),
+    ("mesh_errors", "seed"): (0, 2**62),
+    ("mesh_fault", "crack_tooth"): (0, 100_000),
+    ("mesh_fault", "spall_tooth"): (0, 100_000),
 }
 # Unit loads (transmitted force / face width, N/mm): steel spur gears carry some 10-1000.
 UNIT_LOAD_LOW, UNIT_LOAD_HIGH, UNIT_LOAD_IMPOSSIBLE = 1.0, 3000.0, 30000.0
@@ -151,3 +156,79 @@ def drive_key(message):
     """A GearSystem or Model message with its field names said as drive-file keys."""
     names = "|".join(sorted(map(re.escape, _KEYS), key=len, reverse=True))
     return re.sub(rf"(?<![\w\[])({names})(?![\w\]])", lambda m: _KEYS[m.group(1)], message)
+
+
+def contact_options(data, pair):
+    """The keywords of :func:`gearcore.mesh.loaded_contact` that the drive data's [mesh_relief],
+    [mesh_errors] and [mesh_fault] sections give (validated, sections absent: none); ValueError
+    naming the section and key.
+
+    Returns
+    -------
+    dict
+        ``pinion_relief``, ``gear_relief``, ``pinion_errors``, ``gear_errors``, ``faults`` (only
+        those given).
+
+    Examples
+    --------
+    >>> import gearcore
+    >>> contact_options({"mesh_relief": {"pinion_tip": 2e-5, "pinion_tip_start_roll_deg": 30.0}},
+    ...                 gearcore.paper_pair())["pinion_relief"]
+    [Relief('tip', 2e-05, start_roll_angle=0.523599, shape='linear')]
+    """
+    from ..mesh import Relief, RootCrack, Spall, ToothErrors
+
+    def wrap(section, key, fn):
+        try:
+            return fn()
+        except ValueError as e:
+            raise ValueError(f"[{section}] {key}: {e}") from None
+
+    out = {}
+    rel = data.get("mesh_relief") or {}
+    for g, gear in (("pinion", pair.pinion), ("gear", pair.gear)):
+        items = []
+        for kind in ("tip", "root"):
+            key = f"{g}_{kind}"
+            depth = rel.get(key, 0.0) or 0.0
+            if depth <= 0.0:
+                if depth < 0.0:
+                    raise ValueError(f"[mesh_relief] {key}: must be >= 0 (m), got {depth!r}")
+                continue
+            deg = rel.get(f"{key}_start_roll_deg")
+            r = wrap("mesh_relief", key, lambda: Relief(
+                kind, depth, start_diameter=rel.get(f"{key}_start_diameter"),
+                start_roll_angle=None if deg is None else math.radians(deg),
+                shape=rel.get(f"{key}_shape", "linear")))
+            wrap("mesh_relief", key, lambda: r.start_roll(gear))
+            items.append(r)
+        if items:
+            out[f"{g}_relief"] = items
+    err = data.get("mesh_errors") or {}
+    for g, gear in (("pinion", pair.pinion), ("gear", pair.gear)):
+        grade, slope = err.get(f"{g}_grade"), err.get(f"{g}_profile_slope", 0.0) or 0.0
+        if grade is not None:
+            out[f"{g}_errors"] = wrap("mesh_errors", f"{g}_grade", lambda: ToothErrors.iso1328(
+                gear, grade, err.get("seed", 0) or 0, profile_slope=slope))
+        elif slope:
+            out[f"{g}_errors"] = ToothErrors(gear.teeth, profile_slope=slope)
+    flt = data.get("mesh_fault") or {}
+    faults = []
+    if (flt.get("crack_depth") or 0.0) != 0.0:
+        c = wrap("mesh_fault", "crack_depth", lambda: RootCrack(
+            flt.get("crack_gear", "pinion"), flt.get("crack_tooth", 0), flt["crack_depth"],
+            flt.get("crack_angle_deg", 75.0)))
+        wrap("mesh_fault", "crack_depth", lambda: c.check(pair))
+        faults.append(c)
+    if (flt.get("spall_width") or 0.0) != 0.0:
+        for key in ("spall_position", "spall_length"):
+            if flt.get(key) is None:
+                raise ValueError(f"[mesh_fault] {key}: missing (a spall needs its position and length)")
+        s = wrap("mesh_fault", "spall_width", lambda: Spall(
+            flt.get("spall_gear", "pinion"), flt.get("spall_tooth", 0), flt["spall_position"],
+            flt["spall_length"], flt["spall_width"]))
+        wrap("mesh_fault", "spall_width", lambda: s.check(pair))
+        faults.append(s)
+    if faults:
+        out["faults"] = faults
+    return out

@@ -15,7 +15,7 @@ import sys
 from ..geometry.gear import Gear, GearPair
 from ..mesh.energy_method import mesh_stiffness
 from .._internal.memory import check_memory
-from .drive_checks import check_bearings, check_integer, check_load, check_ranges, drive_key
+from .drive_checks import check_bearings, check_integer, check_load, check_ranges, contact_options, drive_key
 from .drive_schema import _GEAR, _OPTIONAL_SECTIONS, LOAD_LAW_NOTE, REQ, SCHEMA, schema_markdown, to_toml  # noqa: F401
 from ..mesh.waveform import Stiffness
 from ..model.system import MOTOR_LAWS, Adhesion, GearSystem
@@ -273,6 +273,9 @@ def drive_from_dict(data):
                " (the rated mesh force)", load, min(pinion.face_width, gear.face_width),
                _warn if drive["plausibility"] else None)
     pair = _wrap("mesh", lambda: GearPair(pinion, gear, nominal_load=load))
+    # The loaded-contact sections are checked here, before any computation (they are used by
+    # `gearcore ste` and `gearcore harris`).
+    contact_options(sec, pair)
     computed = None
     if mesh["stiffness"] == "computed":
         # Some 20 doubles per mesh position in the computation and its result.

@@ -24,6 +24,14 @@ _GEAR = {
     "inertia_factor": (float, 1.0, "body polar inertia / the solid disc's, in (0, 1]: below 1 for a webbed blank"),
 }
 
+_RELIEF = {}
+for _g in ("pinion", "gear"):
+    for _k, _where in (("tip", "at the tip"), ("root", "at the form circle")):
+        _RELIEF[f"{_g}_{_k}"] = (float, 0.0, f"{_g} {_k} relief: depth {_where} (m); 0: none")
+        _RELIEF[f"{_g}_{_k}_start_diameter"] = (float, None, f"where the {_g} {_k} relief starts, as a diameter (m)")
+        _RELIEF[f"{_g}_{_k}_start_roll_deg"] = (float, None, f"or as a roll angle of the involute (degrees)")
+        _RELIEF[f"{_g}_{_k}_shape"] = (str, "linear", f"{_g} {_k} relief shape: linear or parabolic")
+
 SCHEMA = {
     "drive": {
         "name": (str, "gear drive", "a label for reports"),
@@ -57,6 +65,29 @@ SCHEMA = {
         "te_amplitude": (float, 0.0, "amplitude of the static transmission error (m)"),
         "harmonic_force": (float, 0.0, "amplitude of an extra harmonic mesh force (N)"),
     },
+    # Loaded tooth contact (`gearcore ste`, `gearcore harris`): profile modifications, errors and
+    # faults of the teeth (docs/mesh_stiffness.md, sections 13-16). The dynamics do not use them yet.
+    "mesh_relief": _RELIEF,
+    "mesh_errors": {
+        "pinion_grade": (int, None, "ISO 1328-1:2013 accuracy grade (1-11) for the pinion's single pitch deviations, "
+                         "drawn with the seed"),
+        "gear_grade": (int, None, "the same for the gear"),
+        "seed": (int, 0, "seed of the drawn pitch deviations"),
+        "pinion_profile_slope": (float, 0.0, "profile slope deviation f_Halpha of every pinion tooth (m, + = "
+                                 "material missing towards the tip)"),
+        "gear_profile_slope": (float, 0.0, "the same for the gear (m)"),
+    },
+    "mesh_fault": {
+        "crack_depth": (float, 0.0, "root crack length from the fillet's 30 deg point (m); 0: no crack"),
+        "crack_angle_deg": (float, 75.0, "angle of the crack to the tooth centreline (degrees, (0, 90])"),
+        "crack_gear": (str, "pinion", "gear with the cracked tooth: pinion or gear"),
+        "crack_tooth": (int, 0, "cracked tooth, 0-based in meshing order"),
+        "spall_width": (float, 0.0, "contact length lost across the face on the spall (m); 0: no spall"),
+        "spall_position": (float, None, "roll length of the spall's centre on the flank (m)"),
+        "spall_length": (float, None, "extent of the spall along the profile, as roll length (m)"),
+        "spall_gear": (str, "pinion", "gear with the spalled tooth: pinion or gear"),
+        "spall_tooth": (int, 0, "spalled tooth, 0-based in meshing order"),
+    },
     "motor": {
         "power": (float, None, "rated motor power (W); give power or torque"),
         "torque": (float, None, "motor torque on the pinion (N m)"),
@@ -78,7 +109,7 @@ SCHEMA = {
         "wheel_radius": (float, 0.625, "wheel radius (m)"),
     },
 }
-_OPTIONAL_SECTIONS = {"drive", "motor", "load", "adhesion"}
+_OPTIONAL_SECTIONS = {"drive", "motor", "load", "adhesion", "mesh_relief", "mesh_errors", "mesh_fault"}
 
 
 def _toml_value(v):
