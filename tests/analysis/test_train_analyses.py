@@ -10,8 +10,6 @@ import pytest
 import gearcore
 import train_reference
 
-pytestmark = pytest.mark.skipif(not hasattr(gearcore._core, "TrainParams"),
-                                reason="the core has no general train model")
 
 
 def two_mesh(te=6e-6):
@@ -55,13 +53,8 @@ def torsional():
 
 
 def _run(f, *args, **kw):
-    """The analysis, or a skip where this build of the core limits the state's size."""
-    try:
-        return f(*args, **kw)
-    except ValueError as e:
-        if "state dimension above" in str(e):
-            pytest.skip(f"this core: {e}")
-        raise
+    """The analysis (any state size: the Lyapunov QR runs at the train's)."""
+    return f(*args, **kw)
 
 
 def planetary():
@@ -112,12 +105,7 @@ def test_response_matches_the_numpy_reference(trains):
     assert r.w3.tolist() == r.y[:, 0].tolist()
 
 
-# The core's Lyapunov spectrum of a model with n >= 2 coordinates does not yet sum to the trace
-# (its Floquet multipliers do give exp(trace x period)): strict, so the mark goes when it is fixed.
-_LYAP_CORE = pytest.mark.xfail(strict=True, reason="core: Lyapunov tangent of trains with n >= 2")
-
-
-@pytest.mark.parametrize("name", [pytest.param("torsional", marks=_LYAP_CORE), "two_mesh", "planetary"])
+@pytest.mark.parametrize("name", ["torsional", "two_mesh", "planetary"])
 def test_lyapunov_sum_is_the_mean_trace(trains, name):
     t, rpm = trains[name]
     m = t.model(rpm)

@@ -56,11 +56,13 @@ def test_paper_chaotic_lyapunov_exponent(paper_before):
     warm = gearcore.simulate(model, transient=6000, periods=1, samples_per_period=1,
                              method="dop853", rtol=1e-13, atol=1e-15)
     kw = dict(transient=0, n=1, y0=warm.y_final, rtol=1e-12, atol=1e-14)
-    # Over 100 periods the two trajectories agree (they part after a few hundred), so the
+    # Over 80 periods the two trajectories agree (they part between 80 and 100: where exactly
+    # moves with the last bits of the arithmetic, e.g. how a compiler contracts the phase), so the
     # finite-time exponent is one deterministic number both must reproduce.
-    short_ref = gearcore.lyapunov(model, periods=100, method="dop853", **kw)
-    short = gearcore.lyapunov(model, periods=100, method="propagator", **kw)
-    # (The acceptance bound is 1e-3 relative; measured 6.5e-7, so 1e-5 keeps the test within 100x.)
+    short_ref = gearcore.lyapunov(model, periods=80, method="dop853", **kw)
+    short = gearcore.lyapunov(model, periods=80, method="propagator", **kw)
+    # (The acceptance bound is 1e-3 relative; measured 1.7e-9 at 80 periods (3e-5 at 100, where
+    # they have begun to part), so 1e-5 keeps the test well inside it.)
     assert abs(short.exponents[0] - short_ref.exponents[0]) <= 1e-5 * abs(short_ref.exponents[0])
     # Over 20000 periods the orbits differ and the averages agree to their statistical error
     # (about 2% of the exponent here: a 1e-3 relative agreement would need ~1e7 periods).

@@ -74,7 +74,6 @@ def test_pickle_json_and_equality():
     assert np.array_equal(np.array(d["A"]), m.A)
 
 
-@pytest.mark.skipif(not hasattr(gearcore._core, "TrainParams"), reason="the core has no train model yet")
 def test_core_rhs_matches_reference():
     m = _two_mesh()
     rng = np.random.default_rng(2)
