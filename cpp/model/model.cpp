@@ -64,10 +64,12 @@ Model::Model(const TrainParams& p, std::vector<Stiffness> stiffness)
       compact_.f0[i] = p.f0[static_cast<size_t>(i)];
       compact_.g[i] = me.gain[static_cast<size_t>(i)];
       if (!p.forcing.empty()) compact_.fc[i] = p.forcing[0].cos[static_cast<size_t>(i)];
-      for (int j = 0; j < p.n; ++j) {
-        compact_.A[i * p.n + j] = p.A[static_cast<size_t>(i * p.n + j)];
-        compact_.B[i * p.n + j] = p.B[static_cast<size_t>(i * p.n + j)];
-      }
+    }
+    for (const TrainData::Term& e : train_->terms) {
+      compact_.row[compact_.nterms] = e.row;
+      compact_.index[compact_.nterms] = e.index;
+      compact_.coef[compact_.nterms] = e.coef;
+      ++compact_.nterms;
     }
   }
 }

@@ -203,7 +203,10 @@ class Model {
     int coordinate = 0;
     bool backlash = true;
     double beta = 1.0, damping = 0.0;
-    double A[16] = {}, B[16] = {}, f0[4] = {}, fc[4] = {}, g[4] = {};
+    double f0[4] = {}, fc[4] = {}, g[4] = {};
+    int nterms = 0;
+    int row[32] = {}, index[32] = {};
+    double coef[32] = {};
   };
   template <int N>
   void compact_rhs(double tau, const double* y, double* dy, int mode, double kb) const {
@@ -214,11 +217,13 @@ class Model {
     if (c.backlash) f = mode == kDriveContact ? w - c.beta : (mode == kBackContact ? w + c.beta : 0.0);
     const double F = c.damping * y[i0 + 1] + kb * f;
     const double cs = std::cos(p_.Omega * tau);
+    double a[N];
+    for (int i = 0; i < N; ++i) a[i] = c.f0[i] + c.fc[i] * cs - c.g[i] * F;
+    // The couplings' nonzeros only: a pair's bearings couple 4 of the 9 entries of A and of B.
+    for (int k = 0; k < c.nterms; ++k) a[c.row[k]] += c.coef[k] * y[c.index[k]];
     for (int i = 0; i < N; ++i) {
-      double s = c.f0[i] + c.fc[i] * cs - c.g[i] * F;
-      for (int j = 0; j < N; ++j) s -= c.A[i * N + j] * y[2 * j + 1] + c.B[i * N + j] * y[2 * j];
       dy[2 * i] = y[2 * i + 1];
-      dy[2 * i + 1] = s;
+      dy[2 * i + 1] = a[i];
     }
   }
   template <int N>

@@ -81,8 +81,23 @@ def nondimensional(M, Cs, Ks, Phi, F0, Fh, meshes, harmonics, me1, frequency, la
         out.append(dict(coordinate=i, stiffness=wave, damping=m.damping * wn / k1,
                         half_backlash=(m.backlash or b1) / b1, backlash=m.backlash is not None,
                         harmonic=k, phase=m.phase, gain=Minv[:, i] * me1))
-    return dict(A=A, B=B, f0=Minv @ (Phi.T @ F0) / (b1 * wn ** 2), Omega=frequency / wn, meshes=out,
-                forcing=[forcing[k] for k in sorted(forcing)], labels=labels)
+    for f in forcing.values():
+        scale = max(np.abs(f["cos"]).max(), np.abs(f["sin"]).max())
+        f["cos"], f["sin"] = _clean(f["cos"], scale), _clean(f["sin"], scale)
+    for d in out:
+        d["gain"] = _clean(d["gain"], np.abs(d["gain"]).max())
+    f0 = Minv @ (Phi.T @ F0) / (b1 * wn ** 2)
+    return dict(A=_clean(A, np.abs(A).max()), B=_clean(B, np.abs(B).max()), f0=_clean(f0, np.abs(f0).max()),
+                Omega=frequency / wn, meshes=out, forcing=[forcing[k] for k in sorted(forcing)], labels=labels)
+
+
+def _clean(x, scale):
+    """x with the projections' rounding noise (entries within 64 eps of the largest) made exact zeros:
+    the zeros of a coupling pattern are then zeros, and the core evaluates the pair's shape with its
+    compact kernel (a sine part of 1e-20 had kept it on the general one)."""
+    x = np.array(x, dtype=float)
+    x[np.abs(x) <= 64.0 * np.finfo(float).eps * scale] = 0.0
+    return x
 
 
 @dataclass(frozen=True)
