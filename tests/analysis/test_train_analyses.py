@@ -237,3 +237,28 @@ def test_core_rhs_of_the_built_trains_matches_the_reference(trains, name):
         y, tau = 2.0 * rng.normal(size=m.dim), rng.uniform(0, 3 * m.period)
         ref = train_reference.rhs_at(m, tau, y)
         np.testing.assert_allclose(m.rhs_at(tau, y), ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
+
+
+def test_folds_of_a_two_mesh_train_located_and_confirmed_by_sweeps(trains):
+    """Continuation of the torsional two-mesh train in rpm turns twice (an S-shaped branch): two
+    folds. Sweeps up and down confirm them independently: each follows its stable branch until that
+    branch ends at its fold, so the up-sweep jumps between the grid speeds around the upper fold, the
+    down-sweep around the lower one, and the two disagree only between the folds (hysteresis)."""
+    t, _ = trains["torsional"]
+    r = gearcore.continuation(t, "rpm", 1360.0, 1400.0, max_steps=80)
+    folds = sorted(float(s.value) for s in r.points("fold"))
+    assert len(folds) == 2 and 0.1 < folds[1] - folds[0] < 5.0
+    lo, hi = folds
+    rpms = np.linspace(1372.0, 1384.0, 13)  # 1 rpm apart, the folds between 1377 and 1379
+    kw = dict(transient=300, samples=16, max_period=8, method="dop853")
+    up = gearcore.bifurcation(t, "rpm", rpms, start="up", **kw)
+    down = gearcore.bifurcation(t, "rpm", rpms, start="down", **kw)
+    assert (up.period == 1).all() and (down.period == 1).all()
+    w_up = np.asarray(up.poincare)[:, 0, 0]
+    w_down = np.asarray(down.poincare)[:, 0, 0]
+    apart = np.abs(w_up - w_down) > 1e-3
+    assert apart.any() and (rpms[apart] > lo).all() and (rpms[apart] < hi).all()
+    jump_up = np.argmax(np.abs(np.diff(w_up)))
+    jump_down = np.argmax(np.abs(np.diff(w_down)))
+    assert rpms[jump_up] < hi < rpms[jump_up + 1]
+    assert rpms[jump_down] < lo < rpms[jump_down + 1]
