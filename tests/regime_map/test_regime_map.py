@@ -18,6 +18,7 @@ import numpy as np
 from gearcore.regime_map._testing import crash_once_at
 import pytest
 
+import gearcore
 from gearcore import GearSystem, Model, Stiffness
 from gearcore import analysis as A
 from gearcore.regime_map import RegimeMap, plot_regime_map, regime_map, stream_bifurcation
@@ -574,3 +575,32 @@ def test_imports_without_dask_or_zarr():
     """)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
+
+
+def _torsional_train():
+    """Two meshes, rotations only (a state of 4): small enough for a map on the cluster."""
+    t = gearcore.Drivetrain("torsional two-mesh")
+    t.add_body("pinion", inertia=1e-3)
+    t.add_body("compound", inertia=1e-2)
+    t.add_body("gear", inertia=4e-2)
+    t.add_mesh("pinion", "compound", stiffness=gearcore.Stiffness.rectangular(1.6, 4.4e8, 3.0e8),
+               base_radii=(0.02, 0.04), teeth=(20, 40), backlash=30e-6, te_amplitude=8e-6, damping_ratio=0.03)
+    t.add_mesh("compound", "gear", stiffness=gearcore.Stiffness.rectangular(1.5, 5.2e8, 3.4e8),
+               base_radii=(0.03, 0.045), teeth=(30, 45), backlash=40e-6, te_amplitude=5e-6, damping_ratio=0.04,
+               phase=0.5)
+    t.add_load("pinion", torque=40.0)
+    t.add_load("gear")
+    return t
+
+
+def test_a_drivetrain_map_on_the_cluster_equals_the_local_one(cluster):
+    """A Drivetrain travels to the workers (it pickles) and their map is the local one, bit for bit."""
+    _, client = cluster
+    t = _torsional_train()
+    kw = dict(transient=40, samples=16, max_period=8, poincare=True, progress=False, chunk_size=2)
+    axes = (("rpm", [1400.0, 1600.0, 1800.0]), ("mesh1.te_amplitude", [4e-6, 8e-6]))
+    local = regime_map(t, *axes, **kw)
+    remote = regime_map(t, *axes, client=client, **kw)
+    assert remote.settings["distributed"] and remote.done.all()
+    np.testing.assert_array_equal(remote.poincare, local.poincare)
+    np.testing.assert_array_equal(remote.period, local.period)

@@ -31,6 +31,7 @@ import math
 import numpy as np
 
 from .._internal.validate import choice, real
+from .gradients import BearingGradient, MeshGradient, ShaftGradient, mesh_gradient
 from .train_reduction import TrainBuilder, mesh_extras
 
 __all__ = ["Drivetrain", "Modes"]
@@ -217,8 +218,7 @@ class Drivetrain(TrainBuilder):
         k = real("stiffness", stiffness, positive=True)
         c = real("damping", damping, minimum=0.0)
         self._shafts.append((a, b))
-        self._springs.append((f"shaft {a}-{b}", lambda idx: {idx[a, "theta"]: 1.0, idx[b, "theta"]: -1.0},
-                              k, c))
+        self._springs.append((f"shaft {a}-{b}", ShaftGradient(a, b), k, c))
 
     def add_bearing(self, body, *, kx=0.0, ky=0.0, ktheta=0.0, cx=0.0, cy=0.0, ctheta=0.0, on=None,
                     at=(0.0, 0.0)):
@@ -257,20 +257,7 @@ class Drivetrain(TrainBuilder):
             if k == 0.0 and c == 0.0:
                 continue
 
-            def grad(idx, axis=axis):
-                g = {}
-                if (body, axis) in idx:
-                    g[idx[body, axis]] = 1.0
-                if on is not None:
-                    if (on, axis) in idx:
-                        g[idx[on, axis]] = g.get(idx[on, axis], 0.0) - 1.0
-                    if axis != "theta" and (on, "theta") in idx:
-                        # The pin at r (cos phi, sin phi) moves by theta z x r.
-                        arm = -r * math.sin(phi) if axis == "x" else r * math.cos(phi)
-                        g[idx[on, "theta"]] = g.get(idx[on, "theta"], 0.0) - arm
-                return g
-
-            self._springs.append((f"{name} {axis}", grad, k, c))
+            self._springs.append((f"{name} {axis}", BearingGradient(body, axis, on, r, phi), k, c))
 
     def add_mesh(self, a, b, *, stiffness=None, base_radii=None, pressure_angle_deg=20.0, position_angle_deg=0.0,
                  side=1, internal=False, damping=0.0, pair=None, load=None, backlash=None, te_amplitude=0.0,
@@ -321,7 +308,7 @@ class Drivetrain(TrainBuilder):
         m = _Mesh(a, b, k, c, (ra, rb), alpha, psi, int(side), bool(internal), **extras)
         self._meshes.append(m)
         name = f"mesh {a}-{b}"
-        self._springs.append((name, lambda idx, m=m: _mesh_gradient(m, idx), k, c))
+        self._springs.append((name, MeshGradient(m), k, c))
 
     @classmethod
     def planetary(cls, planets, *, sun, ring, carrier, planet, k_sun_planet, k_ring_planet,
@@ -452,32 +439,11 @@ class Drivetrain(TrainBuilder):
         return Modes(freqs, shapes, self.dofs, kin, strain)
 
     def _mesh_gradients(self, idx, n):
-        return np.array([_dense(_mesh_gradient(m, idx), n) for m in self._meshes])
+        return np.array([_dense(mesh_gradient(m, idx), n) for m in self._meshes])
 
     def __repr__(self):
         return (f"Drivetrain({self.name!r}: {len(self._bodies)} bodies, {len(self._meshes)} meshes, "
                 f"{len(self.dofs)} coordinates)")
-
-
-def _mesh_gradient(m, idx):
-    """d delta / d q of mesh ``m`` as {coordinate index: coefficient} (module docstring)."""
-    psi, alpha = math.radians(m.position_angle_deg), math.radians(m.pressure_angle_deg)
-    e = np.array([math.cos(psi), math.sin(psi)])
-    ep = np.array([-e[1], e[0]])
-    n = math.cos(alpha) * ep + m.side * math.sin(alpha) * e
-    g = {}
-
-    def add(body, dof, v):
-        if (body, dof) in idx:
-            g[idx[body, dof]] = g.get(idx[body, dof], 0.0) + v
-
-    for body, sign in ((m.a, 1.0), (m.b, -1.0)):
-        add(body, "x", sign * n[0])
-        add(body, "y", sign * n[1])
-    ra, rb = m.base_radii
-    add(m.a, "theta", ra)
-    add(m.b, "theta", -rb if m.internal else rb)
-    return g
 
 
 def _dense(g, n):
