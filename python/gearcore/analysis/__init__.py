@@ -19,9 +19,10 @@ from .floquet import FloquetResult, floquet, stroboscopic_map
 from .lyapunov import LyapunovResult, lyapunov
 from .modes import CampbellResult, ModesResult, campbell, modes
 from .runup import RunupResult, runup
+from .train_campbell import TrainCampbellResult, train_campbell
 from .sweep import REGIMES, STATUS
 
-__all__ = ["CampbellResult", "ModesResult", "RunupResult", "campbell", "modes", "runup", "Attractor", "AttractorCensus", "BasinsResult", "BifurcationResult", "ContinuationResult",
+__all__ = ["CampbellResult", "ModesResult", "RunupResult", "campbell", "modes", "runup", "TrainCampbellResult", "train_campbell", "Attractor", "AttractorCensus", "BasinsResult", "BifurcationResult", "ContinuationResult",
            "DynamicFactorResult", "FloquetResult", "LyapunovResult", "REGIMES", "STATUS", "SpecialPoint",
            "attractors", "basins", "bifurcation", "continuation", "dynamic_factor", "floquet",
            "lyapunov", "stroboscopic_map"]

@@ -22,6 +22,7 @@ import numpy as np
 
 from .._internal.result import plot_of
 from .._internal.validate import integer, real, speeds
+from ..model.drivetrain import Drivetrain
 from ..model.system import GearSystem
 
 __all__ = ["CampbellResult", "ModesResult", "campbell", "modes"]
@@ -365,7 +366,10 @@ def campbell(system, rpm, orders=(1, 2, 3), phase=None):
 
     Parameters
     ----------
-    system : gearcore.GearSystem or drive
+    system : gearcore.GearSystem, drive or gearcore.Drivetrain
+        A Drivetrain (a train of any number of meshes) gives a
+        :class:`~gearcore.analysis.train_campbell.TrainCampbellResult` (:func:`train_campbell`: every
+        mesh's orders, the speed that of its first mesh's first body).
     rpm : array_like
         Pinion speeds (rpm), positive; the range spanned is where crossings are looked for.
     orders : sequence of int
@@ -387,6 +391,12 @@ def campbell(system, rpm, orders=(1, 2, 3), phase=None):
     >>> bool(abs(c.crossings[0, 0] * 23 / 60 - f[0]) < 1e-9 * f[0])
     True
     """
+    if isinstance(system, Drivetrain):
+        from .train_campbell import train_campbell
+
+        if phase is not None:
+            raise ValueError("phase: a Drivetrain's modes are at the mean mesh stiffnesses (give phase=None)")
+        return train_campbell(system, rpm, orders)
     s = _system(system)
     rpm = np.sort(speeds("rpm", rpm))
     orders = np.asarray([integer("orders", o) for o in np.atleast_1d(orders)], dtype=int)

@@ -11,7 +11,7 @@ import warnings
 
 import numpy as np
 
-from .common import _save_figure, _savez, _start, _write_text, output_file
+from .common import _save_figure, _savez, _start, _write_text, output_file, train_of
 
 __all__ = ["one_line_warnings", "warn", "write_result"]
 
@@ -71,6 +71,11 @@ def _lyapunov(args):
     from ..model.modal import settle_transient
     from ..plotting.results import plot_lyapunov_convergence
 
+    train = train_of(args.config)
+    if train is not None:
+        from . import train_commands
+
+        return train_commands.lyapunov(args, train)
     drive, out = _start(args)
     model = drive.model(args.rpm)
     transient = settle_transient(model) if args.transient == "auto" else args.transient
@@ -92,6 +97,11 @@ def _floquet(args):
     from ..model.modal import settle_transient
     from ..plotting.response import plot_multipliers
 
+    train = train_of(args.config)
+    if train is not None:
+        from . import train_commands
+
+        return train_commands.floquet(args, train)
     drive, out = _start(args)
     model = drive.model(args.rpm)
     transient = settle_transient(model) if args.transient == "auto" else args.transient

@@ -12,7 +12,7 @@ from ..integrate.errors import DIVERGED_FLAG, solver_error
 from ..io.drive_checks import check_load, check_speed
 
 from .common import (_matplotlib, _drive_name, _meta, _out, _save_figure, _savez, _start, _write_text,
-                     check_output_folder)
+                     check_output_folder, train_of)
 
 
 def _warn(text):
@@ -88,6 +88,11 @@ def _simulate(args):
     from ..plotting.results import plot_response_si
     from .analyses import warn, write_result
 
+    train = train_of(args.config)
+    if train is not None:
+        from . import train_commands
+
+        return train_commands.simulate(args, train)
     drive, out = _start(args)
     check_speed(drive.system, args.rpm, "--rpm", _warn)
     model = drive.model(args.rpm)
@@ -134,6 +139,11 @@ def _bifurcation(args):
     from ..plotting.response import plot_bifurcation, plot_floquet_max, plot_lyapunov
     from ..analysis.bifurcation import bifurcation
 
+    train = train_of(args.config)
+    if train is not None:
+        from . import train_commands
+
+        return train_commands.bifurcation(args, train)
     drive, out = _start(args)
     if args.points < 2:
         raise ValueError(f"points must be at least 2, got {args.points}")
@@ -298,8 +308,13 @@ def _kv(args):
 
 def _keys(args):
     from ..io.drive_file import schema_markdown
+    from ..io.drivetrain_file import drivetrain_schema_markdown
 
     print(schema_markdown())
+    print("\n## Drivetrain files\n\nA file with [[body]] tables is a drivetrain (any train of bodies, shafts, bearings "
+          "and meshes, gearcore.load_drivetrain); `gearcore modes`, `simulate`, `bifurcation` (in rpm), `lyapunov` "
+          "and `floquet` take it, rpm being the speed of the first mesh's first body.\n")
+    print(drivetrain_schema_markdown())
     return 0
 
 

@@ -10,8 +10,17 @@ import contextlib
 import json
 import math
 import os
+import sys
 
-__all__ = ["check_output_folder", "finite", "whole"]
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+__all__ = ["TRAIN_COMMANDS", "check_output_folder", "finite", "refuse_train", "train_of", "whole"]
+
+# The commands that take a drivetrain file (cli/train_commands.py).
+TRAIN_COMMANDS = ("modes", "simulate", "bifurcation", "lyapunov", "floquet")
 
 _STAGED = []  # (temporary, final) paths of the running command's outputs
 
@@ -98,6 +107,39 @@ def _load(config):
     return load_drive(config)
 
 
+def _is_train_file(config):
+    """Whether ``config`` is a path to a TOML file with ``[[body]]`` tables (a drivetrain file)."""
+    from ..io.drivetrain_file import is_drivetrain_file
+
+    if not isinstance(config, str) or not os.path.isfile(config):
+        return False
+    try:
+        with open(config, "rb") as f:
+            return is_drivetrain_file(tomllib.load(f))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return False  # the one-pair loader says what is wrong with it
+
+
+def train_of(config):
+    """The :class:`gearcore.Drivetrain` of ``config`` if it is a drivetrain file, else None; a bad
+    entry is one ValueError naming the file, the table, its number and the key."""
+    if not _is_train_file(config):
+        return None
+    from ..io.drivetrain_file import load_drivetrain
+
+    try:
+        return load_drivetrain(config)
+    except ValueError as e:
+        raise ValueError(f"{config}: {e}") from None
+
+
+def refuse_train(config, command):
+    """ValueError (one line) if ``config`` is a drivetrain file: ``command`` takes a one-pair drive."""
+    if _is_train_file(config):
+        raise ValueError(f"{config}: a drivetrain file ([[body]] tables); `gearcore {command}` takes a one-pair "
+                         f"drive file; drivetrain files go to {', '.join(TRAIN_COMMANDS)}")
+
+
 def _meta(drive, **settings):
     from .._core import __version__
 
@@ -108,6 +150,7 @@ def _meta(drive, **settings):
 def _start(args):
     """The common start of a command that draws: the Agg backend, the drive and the output folder."""
     _matplotlib()
+    refuse_train(args.config, args.command)
     return _load(args.config), _out(args.out)
 
 

@@ -6,7 +6,8 @@ import os
 import time
 
 from .common import finite, whole
-from .common import _drive_name, _load, _matplotlib, _meta, _out, _save_figure, _savez, _write_text, check_output_folder
+from .common import (_drive_name, _load, _matplotlib, _meta, _out, _save_figure, _savez, _write_text, check_output_folder,
+                     refuse_train, train_of)
 
 __all__ = ["register"]
 
@@ -66,6 +67,7 @@ def _report(args):
 
     start = time.perf_counter()
     config = _drive_name(args.config)
+    refuse_train(config, "report")
     check_output_folder(args.out)
     # A file is passed by path (the report names it); a preset as its Drive.
     s = design_report(config if os.path.exists(config) else _load(config), args.out, quick=args.quick, rpm_from=args.start_value,
@@ -84,6 +86,11 @@ def _modes(args):
 
     from ..analysis.modes import campbell
 
+    train = train_of(args.config)
+    if train is not None:
+        from . import train_commands
+
+        return train_commands.modes(args, train)
     _matplotlib()
     drive = _load(_drive_name(args.config))
     lo, hi = _speeds(args, drive)
@@ -109,6 +116,7 @@ def _runup(args):
     from ..analysis.runup import runup
 
     _matplotlib()
+    refuse_train(args.config, "runup")
     drive = _load(_drive_name(args.config))
     check_output_folder(args.out)
     start = time.perf_counter()

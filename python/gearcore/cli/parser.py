@@ -225,7 +225,7 @@ def build_parser():
 
     _analyses(sub)
 
-    p = sub.add_parser("keys", help="print every key a drive file may hold (Markdown table) and the load law")
+    p = sub.add_parser("keys", help="print every key a drive file and a drivetrain file may hold (Markdown tables) and the load law")
     p.set_defaults(func=_keys)
 
     p = sub.add_parser("preset", help="print (or write with --out) a preset's drive file, to edit")

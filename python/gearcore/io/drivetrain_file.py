@@ -18,7 +18,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-__all__ = ["DRIVETRAIN_SCHEMA", "drivetrain_from_dict", "is_drivetrain_file", "load_drivetrain"]
+__all__ = ["DRIVETRAIN_SCHEMA", "drivetrain_from_dict", "drivetrain_schema_markdown", "is_drivetrain_file", "load_drivetrain"]
 
 _REQ = object()
 # table -> key -> (type, default, meaning); "number" is a finite float, "pair" two numbers.
@@ -77,8 +77,8 @@ DRIVETRAIN_SCHEMA = {
         "law": ("str", "constant_power", "constant_power, constant_torque or traction"),
         "rated_speed_rpm": ("number", None, "rated speed of the body (rpm): the base speed by default"),
         "base_speed_rpm": ("number", None, "base speed of the constant_torque and traction laws (rpm)"),
-        "adhesion": ("table", None, "a wheel's adhesion: keys of gearcore.Adhesion (creep, critical_creep, "
-                                    "f_m, k_f, axle_load, wheel_radius)"),
+        "adhesion": ("table", None, "a wheel's adhesion: keys of gearcore.Adhesion (creep, critical_creep, f_m, k_f: dimensionless; "
+                                    "axle_load N, wheel_radius m)"),
         "harmonic_torque": ("number", 0.0, "torque amplitude at the first mesh's frequency (N m)"),
     },
 }
@@ -222,6 +222,44 @@ def _add(t, name, where, r):
                    position_angle_deg=r["position_angle_deg"], side=r["side"], internal=r["internal"],
                    damping=r["damping"], teeth=teeth, backlash=r["backlash"], te_amplitude=r["te_amplitude"],
                    damping_ratio=r["damping_ratio"], phase=r["phase"])
+
+
+# The unit of each number of DRIVETRAIN_SCHEMA, for `gearcore keys` ("-": dimensionless).
+_UNITS = {("body", "mass"): "kg", ("body", "inertia"): "kg m^2", ("shaft", "stiffness"): "N m/rad",
+          ("shaft", "damping"): "N m s/rad", ("bearing", "at"): "m, deg", ("bearing", "kx"): "N/m",
+          ("bearing", "ky"): "N/m", ("bearing", "ktheta"): "N m/rad", ("bearing", "cx"): "N s/m",
+          ("bearing", "cy"): "N s/m", ("bearing", "ctheta"): "N m s/rad", ("mesh", "stiffness"): "N/m",
+          ("mesh", "base_radii"): "m", ("mesh", "load"): "N", ("mesh", "pressure_angle_deg"): "deg",
+          ("mesh", "position_angle_deg"): "deg", ("mesh", "side"): "-", ("mesh", "damping"): "N s/m",
+          ("mesh", "teeth"): "-", ("mesh", "backlash"): "m", ("mesh", "te_amplitude"): "m",
+          ("mesh", "damping_ratio"): "-", ("mesh", "phase"): "rad", ("load", "torque"): "N m",
+          ("load", "power"): "W", ("load", "rated_speed_rpm"): "rpm", ("load", "base_speed_rpm"): "rpm",
+          ("load", "harmonic_torque"): "N m"}
+
+
+def drivetrain_schema_markdown():
+    """The table of every key of a drivetrain file: table, key, type, default, unit, meaning.
+
+    Returns
+    -------
+    str
+        A Markdown table, one row per key of :data:`DRIVETRAIN_SCHEMA`.
+
+    Examples
+    --------
+    >>> text = drivetrain_schema_markdown()
+    >>> "| [[shaft]] | stiffness | number | required | N m/rad |" in text
+    True
+    """
+    rows = ["| table | key | type | default | unit | meaning |", "|---|---|---|---|---|---|"]
+    for name, spec in DRIVETRAIN_SCHEMA.items():
+        table = f"[{name}]" if name == "drivetrain" else f"[[{name}]]"
+        for key, (kind, default, doc) in spec.items():
+            d = "required" if default is _REQ else "(none)" if default is None else repr(default).lower() \
+                if isinstance(default, bool) else f'"{default}"' if isinstance(default, str) else str(list(default)) \
+                if isinstance(default, tuple) else f"{default:g}"
+            rows.append(f"| {table} | {key} | {kind} | {d} | {_UNITS.get((name, key), '')} | {doc} |")
+    return "\n".join(rows) + "\n"
 
 
 def is_drivetrain_file(data):

@@ -16,7 +16,7 @@ from .basins import plot_basins
 from .continuation import plot_continuation
 from .dynamic_factor import plot_dynamic_factor
 from .mesh import plot_mesh_stiffness
-from .modes import plot_campbell, plot_modes, plot_runup
+from .modes import plot_campbell, plot_modes, plot_runup, plot_train_campbell
 from .response import (amplitude_spectrum, plot_bifurcation, plot_floquet_max, plot_lyapunov,
                        plot_multipliers, plot_phase_portrait, plot_poincare, plot_response,
                        plot_spectrum, plot_time_history)
@@ -26,12 +26,13 @@ __all__ = ["amplitude_spectrum", "plot_basins", "plot_bifurcation", "plot_campbe
            "plot_continuation", "plot_dynamic_factor", "plot_floquet_max", "plot_lyapunov",
            "plot_lyapunov_convergence", "plot_mesh_stiffness", "plot_modes", "plot_multipliers",
            "plot_phase_portrait", "plot_poincare", "plot_response", "plot_response_si", "plot_runup",
-           "plot_spectrum", "plot_time_history"]
+           "plot_spectrum", "plot_time_history", "plot_train_campbell"]
 
 # The results whose .plot() draws one of these figures (gearcore._internal.result.plot_of).
 register_plot("DynamicFactorResult", plot_dynamic_factor)
 register_plot("ModesResult", plot_modes)
 register_plot("CampbellResult", plot_campbell)
+register_plot("TrainCampbellResult", plot_train_campbell)
 register_plot("RunupResult", plot_runup)
 for _name, _fn in (("SimulationResult", plot_response), ("BifurcationResult", plot_bifurcation),
                    ("LyapunovResult", plot_lyapunov_convergence), ("FloquetResult", plot_multipliers),

@@ -5,7 +5,7 @@ and :class:`~gearcore.analysis.runup.RunupResult`."""
 
 import numpy as np
 
-__all__ = ["plot_campbell", "plot_modes", "plot_runup"]
+__all__ = ["plot_campbell", "plot_modes", "plot_runup", "plot_train_campbell"]
 
 
 def _axes(ax, figsize):
@@ -86,6 +86,49 @@ def plot_campbell(result, ax=None):
     ax.set_ylim(0.0, top)
     ax.set_xlim(*rpm)
     ax.legend(fontsize="small", loc="lower right")
+    return fig
+
+
+def plot_train_campbell(result, ax=None):
+    """Campbell diagram of a gear train: each mesh's order lines over speed, the natural frequencies
+    as horizontal lines, the crossings as dots.
+
+    Parameters
+    ----------
+    result : TrainCampbellResult
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import gearcore, matplotlib
+    >>> matplotlib.use("Agg")
+    >>> c = gearcore.campbell(gearcore.presets.drivetrain("two_stage"), [200.0, 3000.0])
+    >>> plot_train_campbell(c).axes[0].get_xlabel()
+    'speed of pinion1 (rpm)'
+    """
+    fig, ax = _axes(ax, (7.5, 4.8))
+    rpm = np.array([result.rpm.min(), result.rpm.max()])
+    styles = ("-", "--", ":", "-.")
+    for i, mesh in enumerate(result.meshes):
+        for k, o in enumerate(result.orders):
+            ax.plot(rpm, o * result.slopes[i] * rpm, lw=1.0, color=f"C{i}", ls=styles[k % len(styles)],
+                    label=f"{mesh} order {int(o)}")
+    for j, f in enumerate(result.frequencies):
+        ax.axhline(f, color="0.6", ls="--", lw=0.6)
+        ax.annotate(f"mode {j + 1}: {f:.4g} Hz", (rpm[0], f), fontsize="x-small", va="bottom")
+    for _mesh, _order, _mode, r, f in result.table():
+        ax.plot(r, f, "o", color="C3", ms=4)
+    ax.set_xlabel(f"speed of {result.meshes[0].split('-')[0]} (rpm)")
+    ax.set_ylabel("frequency (Hz)")
+    lowest = float(result.orders.min() * result.slopes.min() * rpm[1])
+    top = max(float(result.frequencies.max()) * 1.1 if len(result.frequencies) else 0.0, lowest)
+    ax.set_ylim(0.0, top)
+    ax.set_xlim(*rpm)
+    ax.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
 
