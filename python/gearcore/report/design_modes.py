@@ -19,6 +19,12 @@ def section(run):
     rep.p("Undamped modes of the drive linearised in drive-flank contact at the mean mesh stiffness "
           "(gearcore.modes); the rigid rotation is left out. 'Moves' is the element holding most of the "
           "mode's strain energy.")
+    rep.p("Beyond one pair: this report models the drive as its one spur pair (the pinion and gear on their "
+          "bearings). Where the motor rotor, the coupling, the axle's torsion and the wheels, a second stage, an "
+          "idler or a planetary stage matter, write the drive as a drivetrain file ([[body]], [[shaft]], "
+          "[[bearing]], [[mesh]], [[load]] tables, `gearcore keys`): `gearcore modes FILE` gives every mode of "
+          "the train and its Campbell diagram with each mesh's orders, and `gearcore simulate`, `bifurcation`, "
+          "`lyapunov` and `floquet` run its nonlinear model (docs/drivetrain.md).")
     rep.table(["mode", "frequency (Hz)", "moves", "strain-energy share"],
               [(i, f"{f:.2f}", what, f"{share:.2f}") for i, f, what, share in m.table()])
     rep.fig(plot_modes(m), "fig_modes.png", "Share of the strain energy of bearings and mesh in each mode.")
