@@ -8,7 +8,7 @@ import json
 import os
 import time
 
-from .common import _matplotlib, _out, _save_figure, _savez, _write_text
+from .common import _matplotlib, _out, _save_figure, _savez, _write_text, output_file
 
 __all__ = ["bifurcation", "floquet", "lyapunov", "modes", "simulate"]
 
@@ -18,6 +18,13 @@ def _meta(train, **settings):
 
     return {"config": json.dumps(train.to_dict(), default=float), "version": __version__,
             "settings": json.dumps(settings, default=float)}
+
+
+def write_result(result, out, name, fmt):
+    """The loadable arrays of ``result`` (as cli/analyses.py writes them: gearcore.load reads the npz)."""
+    from ..io.results import write_arrays
+
+    return write_arrays(result, out, name + "_result" if fmt == "npz" else name, fmt, output=output_file)
 
 
 def _transient(args, model):
@@ -69,7 +76,6 @@ def simulate(args, train):
     from ..integrate.errors import DIVERGED_FLAG, solver_error
     from ..model.modal import samples_per_period_for
     from ..plotting.response import plot_response
-    from .analyses import write_result
 
     _matplotlib()
     out = _out(args.out)
@@ -107,7 +113,6 @@ def bifurcation(args, train):
     from ..analysis.bifurcation import bifurcation as sweep
     from ..analysis.classify import classes_of
     from ..plotting.response import plot_bifurcation, plot_floquet_max, plot_lyapunov
-    from .analyses import write_result
 
     if args.param != "rpm":
         raise ValueError(f"--param {args.param}: a drivetrain file is swept in rpm only (the speed of "
@@ -151,7 +156,6 @@ def lyapunov(args, train):
     """``gearcore lyapunov FILE --rpm R``: the train's Lyapunov spectrum."""
     from ..analysis.lyapunov import lyapunov as spectrum
     from ..plotting.results import plot_lyapunov_convergence
-    from .analyses import write_result
 
     _matplotlib()
     out = _out(args.out)
@@ -172,7 +176,6 @@ def floquet(args, train):
     """``gearcore floquet FILE --rpm R``: the train's periodic orbit and its multipliers."""
     from ..analysis.floquet import floquet as shoot
     from ..plotting.response import plot_multipliers
-    from .analyses import write_result
 
     _matplotlib()
     out = _out(args.out)
