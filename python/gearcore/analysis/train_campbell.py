@@ -49,7 +49,7 @@ class TrainCampbellResult:
     >>> import gearcore
     >>> c = gearcore.campbell(gearcore.presets.drivetrain("two_stage"), [200.0, 3000.0], orders=[1, 2])
     >>> c.meshes, c.excitation.shape[:2]
-    (('input-counter', 'counter-output'), (2, 2))
+    (('pinion1-gear1', 'pinion2-gear2'), (2, 2))
     """
 
     rpm: np.ndarray
