@@ -7,32 +7,14 @@ import pytest
 import gearcore
 from gearcore.cli import main
 
-# The locomotive preset with what the nonlinear model needs: backlash, transmission error, mesh
-# damping, the traction motor and the two wheels' adhesion.
-_EXTRA_MESH = "backlash = 90e-6\nte_amplitude = 13e-6\ndamping_ratio = 0.025\n"
-_LOADS = """
-[[load]]
-body = "rotor"
-power = 750e3
-law = "traction"
-base_speed_rpm = 1500.0
-
-[[load]]
-body = "wheel_left"
-adhesion = { creep = 0.005 }
-
-[[load]]
-body = "wheel_right"
-adhesion = { creep = 0.005 }
-"""
-
-
 @pytest.fixture
 def train_file(tmp_path):
+    """The locomotive preset (its backlash, transmission error, traction motor and the two wheels'
+    adhesion are what the nonlinear model needs) as a user's file."""
     text = gearcore.presets.drivetrain_file("locomotive").read_text()
-    assert text.count("side = 1\n") == 1
+    assert "[[load]]" in text and "backlash" in text
     path = tmp_path / "loco.toml"
-    path.write_text(text.replace("side = 1\n", "side = 1\n" + _EXTRA_MESH) + _LOADS)
+    path.write_text(text)
     return path
 
 
