@@ -140,6 +140,7 @@ void Flow::reset(double t0, const double* y0, const double* tangent0) {
     if (pu_ - -1.0 <= 8.0 * std::numeric_limits<double>::epsilon()) pu_ = -1.0;
     sys_.piece = P.piece[static_cast<size_t>(pk_)];
     psteps_ = pcross_ = 0;
+    prop_need();
     prop_load();
     return;
   }
@@ -150,6 +151,7 @@ void Flow::reset(double t0, const double* y0, const double* tangent0) {
 
 void Flow::restart_here() {
   if (ptab_) {
+    prop_need();
     prop_load();
     return;
   }

@@ -79,8 +79,10 @@ class Flow {
   void prop_eval(int b, double u, const double* z, double* out, double* Pu) const;
   double prop_u(double t) const;
   double prop_time(double u) const;
-  double prop_first_crossing(double lo, double hi, int& to, double& theta) const;
-  void prop_cross(double u, int to, double theta);
+  double prop_first_crossing(double lo, double hi, int& mesh, int& to, double& theta) const;
+  void prop_cross(double u, int mesh, int to, double theta);
+  // Tabulates the current branch combination if the table lacks it (a train's, first met).
+  void prop_need();
 
   std::unique_ptr<Integrator> integ_;
   HybridSystem sys_;
@@ -94,12 +96,13 @@ class Flow {
   double bound_ = std::numeric_limits<double>::infinity();
 
   IntegratorOptions options_;
-  std::shared_ptr<const PropagatorTable> ptab_;
+  // Owned by this flow alone (its lazy blocks are filled in place, without a lock).
+  std::shared_ptr<PropagatorTable> ptab_;
   std::unique_ptr<Model> refused_;  // the last model the propagator refused (fallen back from)
   int pk_ = 0;                   // current sub-interval of the period
   double pu_ = -1.0;             // position in it, t in [-1, 1]
   std::vector<double> pz_;       // virtual start state (and tangents) of sub-interval pk_
-  mutable std::vector<double> pbuf_, pmat_, pw_;
+  mutable std::vector<double> pbuf_, pmat_, pw_, pload_;
   long psteps_ = 0, pcross_ = 0;
 };
 
