@@ -48,6 +48,7 @@ void Flow::set_model(const Model& model, int ntangent) {
       }
     }
     pz_.assign(y_.size(), 0.0);
+    ptrain_ = ptab_ && ptab_->model->is_train();
   }
 }
 

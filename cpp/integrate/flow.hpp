@@ -80,9 +80,12 @@ class Flow {
   double prop_u(double t) const;
   double prop_time(double u) const;
   double prop_first_crossing(double lo, double hi, int& mesh, int& to, double& theta) const;
+  double prop_pair_crossing(double lo, double hi, int& mesh, int& to, double& theta) const;
   void prop_cross(double u, int mesh, int to, double theta);
   // Tabulates the current branch combination if the table lacks it (a train's, first met).
   void prop_need();
+  // The table's block of the current combination: the pair's branch + 1 without the lookup.
+  int pblock() const { return ptrain_ ? ptab_->block(sys_.mode) : sys_.mode + 1; }
 
   std::unique_ptr<Integrator> integ_;
   HybridSystem sys_;
@@ -104,6 +107,7 @@ class Flow {
   std::vector<double> pz_;       // virtual start state (and tangents) of sub-interval pk_
   mutable std::vector<double> pbuf_, pmat_, pw_, pload_;
   long psteps_ = 0, pcross_ = 0;
+  bool ptrain_ = false;  // the table is a train's (set with every prop_need)
 };
 
 }  // namespace gearcore

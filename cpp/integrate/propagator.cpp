@@ -605,7 +605,8 @@ void start_vec_d(int n, const double* C, const double* CI, int D, const double* 
 }  // namespace
 
 void Flow::prop_need() {
-  if (ptab_->block(sys_.mode) < 0) extend_propagator(*ptab_, sys_.mode);
+  ptrain_ = ptab_->model->is_train();
+  if (pblock() < 0) extend_propagator(*ptab_, sys_.mode);
 }
 
 // out = state (and tangents) at u from the virtual start z on block b; Pu receives the
@@ -636,7 +637,7 @@ void Flow::prop_load() {
   const int n = P.n, m = sys_.ntangent(), D = P.D;
   double T[41];
   cheb::basis(pu_, D, T);
-  const size_t c = P.cidx(P.block(sys_.mode), pk_);
+  const size_t c = P.cidx(pblock(), pk_);
   if (m == 0) {
     // start_k's steps on the series applied to vectors: z0 = Pi [y; 1], r = y - Pu [z0; 1],
     // z = z0 + Pi [r; 0].
@@ -660,14 +661,61 @@ void Flow::prop_load() {
   start_d(n, pload_.data(), pload_.data() + ne, y_.data(), m, pz_.data());
 }
 
+// The pair's first crossing (its hot path, kept apart from the trains' loop over meshes): w3
+// against +-1 on the series of w3 for the virtual start pz_.
+double Flow::prop_pair_crossing(double lo, double hi, int& mesh, int& to, double& theta) const {
+  const PropagatorTable& P = *ptab_;
+  if (!model_->params().backlash) return NAN;
+  const int n = P.n, D = P.D, mode = sys_.mode;
+  const double* W = &P.W[P.widx(mode + 1, pk_)];
+  const double* S = &P.S[P.sidx(mode + 1, pk_)];
+  const double* z = pz_.data();
+  // The cheap certificate first (3 n + 3 FMAs): w3 at both ends and a bound of its distance from
+  // the chord between them; w3 then stays within [min end - spread, max end + spread].
+  const int n1 = n + 1;
+  double wm = S[n], wp = S[n1 + n], spread = S[2 * n1 + n];
+  for (int c = 0; c < n; ++c) {
+    wm += S[c] * z[c];
+    wp += S[n1 + c] * z[c];
+    spread += S[2 * n1 + c] * std::fabs(z[c]);
+  }
+  const double lo_w = std::min(wm, wp) - spread, hi_w = std::max(wm, wp) + spread;
+  if (mode == kDriveContact ? lo_w > 1.0 : mode == kBackContact ? hi_w < -1.0 : (hi_w < 1.0 && lo_w > -1.0))
+    return NAN;
+  double w[41], a[41] = {};
+  w3_n(n, W, D, z, w);
+  // h > 0 inside the branch: drive w3 - 1, back -w3 - 1, separated 1 - w3 and w3 + 1.
+  double best = NAN;
+  auto try_one = [&](double sign, double offset, int target, double th) {
+    for (int j = 0; j <= D; ++j) a[j] = sign * w[j];
+    a[0] += offset;
+    if (cheb::certainly_positive(a, D)) return;
+    const double u = cheb::first_crossing(a, D, lo, hi);
+    if (!std::isnan(u) && (std::isnan(best) || u < best)) {
+      best = u;
+      to = target;
+      theta = th;
+    }
+  };
+  mesh = 0;
+  if (mode == kDriveContact) try_one(1.0, -1.0, kSeparated, 1.0);
+  else if (mode == kBackContact) try_one(-1.0, -1.0, kSeparated, -1.0);
+  else {
+    try_one(-1.0, 1.0, kDriveContact, 1.0);
+    try_one(1.0, 1.0, kBackContact, -1.0);
+  }
+  return best;
+}
+
 // The first crossing in [lo, hi] that changes a mesh's branch, on the series of each watched
 // mesh's deflection for the virtual start pz_: its u (NaN if none), the mesh, the branch it enters
 // and the boundary value of the deflection there (the earliest over the meshes).
 double Flow::prop_first_crossing(double lo, double hi, int& mesh, int& to, double& theta) const {
   const PropagatorTable& P = *ptab_;
+  if (!ptrain_) return prop_pair_crossing(lo, hi, mesh, to, theta);
   const int nwatch = static_cast<int>(P.watch.size());
   if (nwatch == 0) return NAN;
-  const int n = P.n, D = P.D, blk = P.block(sys_.mode);
+  const int n = P.n, D = P.D, blk = pblock();
   const double* z = pz_.data();
   const int n1 = n + 1;
   double best = NAN;
@@ -721,7 +769,7 @@ double Flow::prop_first_crossing(double lo, double hi, int& mesh, int& to, doubl
 void Flow::prop_cross(double u, int mesh, int to, double theta) {
   // y_ holds the state at the crossing until the sub-interval's end (or run_to's) replaces it.
   pmat_.resize(static_cast<size_t>(ptab_->n * (ptab_->n + 1)));
-  prop_eval(ptab_->block(sys_.mode), u, pz_.data(), y_.data(), pmat_.data());
+  prop_eval(pblock(), u, pz_.data(), y_.data(), pmat_.data());
   y_[static_cast<size_t>(model_->mesh_index(mesh))] = theta;
   sys_.mode = with_branch(sys_.mode, mesh, to);
   prop_need();
@@ -767,10 +815,11 @@ void Flow::prop_run_to(double t_end, const double* times, int ntimes, SampleSink
       double theta = 0.0;
       // Right after a crossing the search starts a rounding step later (no re-detection).
       const double lo = crossings > 0 ? std::min(u_stop, pu_ + 1e-13) : pu_;
-      const double uc = pu_ < u_stop ? prop_first_crossing(lo, u_stop, mesh, to, theta) : NAN;
+      const double uc = pu_ < u_stop ? (ptrain_ ? prop_first_crossing(lo, u_stop, mesh, to, theta)
+                                                       : prop_pair_crossing(lo, u_stop, mesh, to, theta)) : NAN;
       const double t_lim = std::isnan(uc) ? t_stop : prop_time(uc);
       while (si < ntimes && times[si] < t_stop - tiny(t_stop) && times[si] < t_lim) {
-        prop_eval(P.block(sys_.mode), prop_u(times[si]), pz_.data(), pbuf_.data(), pmat_.data());
+        prop_eval(pblock(), prop_u(times[si]), pz_.data(), pbuf_.data(), pmat_.data());
         if (sink) {
           model_->kbars(times[si], sys_.period, sys_.piece, kb);
           sink->sample(times[si], pbuf_.data(), sys_.mode, kb);
@@ -788,7 +837,7 @@ void Flow::prop_run_to(double t_end, const double* times, int ntimes, SampleSink
     }
     ++psteps_;
     if (at_end) {
-      const double* E = &P.E[P.eidx(P.block(sys_.mode), pk_)];
+      const double* E = &P.E[P.eidx(pblock(), pk_)];
       affine_n(n, E, pz_.data(), y_.data());
       linear_n(n, E, pz_.data() + n, m, y_.data() + n);
       if (++pk_ == P.M) {
@@ -800,7 +849,7 @@ void Flow::prop_run_to(double t_end, const double* times, int ntimes, SampleSink
       pu_ = -1.0;
       for (size_t i = 0; i < N; ++i) pz_[i] = y_[i];
     } else {
-      prop_eval(P.block(sys_.mode), u_stop, pz_.data(), y_.data(), pmat_.data());
+      prop_eval(pblock(), u_stop, pz_.data(), y_.data(), pmat_.data());
       pu_ = u_stop;
     }
     t_ = t_stop;
