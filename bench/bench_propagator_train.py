@@ -4,7 +4,7 @@ kernels, branch combinations tabulated when first met), 2000 transient + 64 reco
 point, one thread, CPU time per point (best of repeats, both methods in one run), against the dop853
 backend, with the period classes and the Poincare samples of the periodic points compared with a
 dop853 reference at rtol 1e-13. Optionally the 10-coordinate two-mesh reducer of the train tests
-(state dimension 20).
+(state dimension 18).
 
     python bench/bench_propagator_train.py [--points 12] [--repeats 3] [--reducer]
 """
@@ -78,7 +78,7 @@ def main():
         args.repeats, 2000)
     if args.reducer:
         from test_train_analyses import two_mesh
-        run("two-mesh reducer (state dim 20)", two_mesh(), np.linspace(800.0, 2000.0, args.points),
+        run("two-mesh reducer (state dim 18)", two_mesh(), np.linspace(800.0, 2000.0, args.points),
             args.repeats, 500)
 
 
