@@ -48,6 +48,7 @@ void Flow::set_model(const Model& model, int ntangent) {
       }
     }
     pz_.assign(y_.size(), 0.0);
+    ptrain_ = ptab_ && ptab_->model->is_train();
   }
 }
 
@@ -140,6 +141,7 @@ void Flow::reset(double t0, const double* y0, const double* tangent0) {
     if (pu_ - -1.0 <= 8.0 * std::numeric_limits<double>::epsilon()) pu_ = -1.0;
     sys_.piece = P.piece[static_cast<size_t>(pk_)];
     psteps_ = pcross_ = 0;
+    prop_need();
     prop_load();
     return;
   }
@@ -150,6 +152,7 @@ void Flow::reset(double t0, const double* y0, const double* tangent0) {
 
 void Flow::restart_here() {
   if (ptab_) {
+    prop_need();
     prop_load();
     return;
   }
