@@ -15,10 +15,10 @@ import gearcore
 from gearcore import presets
 
 
-def sweep(drive, rpms, y0):
+def sweep(drive, rpms, y0, method):
     t0 = time.process_time()
     r = gearcore.bifurcation(drive, "rpm", rpms, transient=3000, samples=64, threads=1,
-                             method="dop853", rtol=1e-10, atol=1e-12, y0=y0)
+                             method=method, rtol=1e-10, atol=1e-12, y0=y0)
     return time.process_time() - t0, r
 
 
@@ -37,23 +37,26 @@ def main():
     y0_pair[m_pair.dim - 2] = 1.0 + m_pair.Pm / m_pair.stiffness.mean
     y0_train = np.zeros(m_train.dim)
     y0_train[0] = y0_pair[m_pair.dim - 2]  # the mesh deflection is the train's first coordinate
-    best = {"pair": np.inf, "train": np.inf}
-    res = {}
-    for _ in range(args.repeats):
-        for name, drive, y0 in (("pair", system, y0_pair), ("train", train, y0_train)):
-            t, r = sweep(drive, rpms, y0)
-            best[name] = min(best[name], t)
-            res[name] = r
-    periodic = (res["pair"].period > 0) & (res["pair"].period == res["train"].period)
     print(f"paper preset, {len(rpms)} speeds {rpms[0]:.0f}-{rpms[-1]:.0f} rpm, 3000 + 64 periods per point, "
-          f"dop853 rtol 1e-10, 1 thread, CPU time per point (best of {args.repeats})")
-    for name in ("pair", "train"):
-        print(f"  {name:6s}: {1e3 * best[name] / len(rpms):8.2f} ms/point")
-    ratio = best["train"] / best["pair"]
-    print(f"  builder / dedicated: {ratio:.2f}x (target <= 1.1x); period classes equal "
-          f"{int(np.sum(res['pair'].period == res['train'].period))}/{len(rpms)}, {int(periodic.sum())} "
-          f"periodic points")
-
+          f"rtol 1e-10, 1 thread, CPU time per point (best of {args.repeats})")
+    for method in ("dop853", "propagator"):
+        best = {"pair": np.inf, "train": np.inf}
+        res = {}
+        for _ in range(args.repeats):
+            for name, drive, y0 in (("pair", system, y0_pair), ("train", train, y0_train)):
+                t, r = sweep(drive, rpms, y0, method)
+                best[name] = min(best[name], t)
+                res[name] = r
+        both = (res["pair"].period > 0) & (res["pair"].period == res["train"].period)
+        # The pair's (w1, w2, w3) against the train's (mesh, pinion.y, gear.y).
+        pp = np.asarray(res["pair"].poincare)[both][..., [4, 5, 0, 1, 2, 3]]
+        pt = np.asarray(res["train"].poincare)[both]
+        err = float(np.abs(pp - pt).max()) if both.any() else float("nan")
+        ratio = best["train"] / best["pair"]
+        print(f"  {method:10s}: pair {1e3 * best['pair'] / len(rpms):8.2f} ms/point, builder "
+              f"{1e3 * best['train'] / len(rpms):8.2f} ms/point, builder / dedicated {ratio:.2f}x "
+              f"(target <= 1.1x); period classes equal {int(np.sum(res['pair'].period == res['train'].period))}"
+              f"/{len(rpms)}; periodic points' Poincare samples apart by {err:.1e}")
 
 if __name__ == "__main__":
     main()
