@@ -62,6 +62,8 @@ class _Mesh:
     te_amplitude: float = 0.0    # m
     phase: float = 0.0           # rad of the mesh's own cycle
     teeth: tuple = None          # (Z_a, Z_b)
+    cycles: int = 1              # mesh cycles in one period of the waveform and te_fourier
+    te_fourier: tuple = None     # (cos, sin) of the TE (m), harmonics 1..H of that period
 
 
 @dataclasses.dataclass(frozen=True, repr=False)
@@ -274,7 +276,7 @@ class Drivetrain(TrainBuilder):
 
     def add_mesh(self, a, b, *, stiffness=None, base_radii=None, pressure_angle_deg=20.0, position_angle_deg=0.0,
                  side=1, internal=False, damping=0.0, pair=None, load=None, backlash=None, te_amplitude=0.0,
-                 damping_ratio=None, phase=0.0, teeth=None):
+                 damping_ratio=None, phase=0.0, teeth=None, cycles=1, te_fourier=None):
         """A gear mesh between bodies ``a`` and ``b`` (``internal``: ``a`` the inner gear, ``b`` the
         ring) with its ``stiffness`` (N/m: a number, or a :class:`gearcore.Stiffness` waveform whose
         mean the modes use) and ``damping`` (N s/m) along the line of action,
@@ -283,7 +285,11 @@ class Drivetrain(TrainBuilder):
         For :meth:`model`: ``pair`` (a :class:`gearcore.GearPair`: the stiffness by the energy method
         at ``load`` N, base radii and teeth from it), half ``backlash`` (m; None: permanent contact),
         ``te_amplitude`` (m), ``damping_ratio`` (c = 2 zeta sqrt(k_mean m_e), instead of ``damping``),
-        ``phase`` (rad of the mesh cycle) and ``teeth = (Z_a, Z_b)``.
+        ``phase`` (rad of the mesh cycle) and ``teeth = (Z_a, Z_b)``. ``cycles`` (mesh cycles in one
+        period of the stiffness waveform: Z_a for a waveform over a pinion revolution, whose teeth
+        differ) and ``te_fourier = (cos, sin)``: the transmission error as a Fourier series over that
+        period, e(t) = sum_h cos[h-1] cos(h w t) + sin[h-1] sin(h w t) (m, w the mesh frequency
+        over ``cycles``), added to the ``te_amplitude`` sinusoid (at the mesh frequency).
 
         Returns
         -------
@@ -305,7 +311,7 @@ class Drivetrain(TrainBuilder):
         if a == b:
             raise ValueError("b must be another body than a")
         stiffness, base_radii, extras = mesh_extras(self, a, b, stiffness, base_radii, pair, load, backlash,
-                                                    te_amplitude, phase, teeth)
+                                                    te_amplitude, phase, teeth, cycles, te_fourier)
         k = extras["waveform"].mean if extras["waveform"] is not None else real("stiffness", stiffness, positive=True)
         c = real("damping", damping, minimum=0.0)
         if not (isinstance(base_radii, (tuple, list)) and len(base_radii) == 2):

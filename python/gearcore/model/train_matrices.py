@@ -44,11 +44,13 @@ def coordinates(M, N, G, names):
     return np.linalg.solve(S, rhs), [names[j] for j in chosen]
 
 
-def nondimensional(M, Cs, Ks, Phi, F0, Fh, meshes, harmonics, me1, frequency, labels):
+def nondimensional(M, Cs, Ks, Phi, F0, Fh, meshes, harmonics, me1, frequency, labels, cycles=None):
     """TrainModel arguments of M x'' + Cs x' + Ks x + sum G^T F_m = F0 + Fh cos(h_1 w t) in the
     coordinates x = Phi z (meshes first): lengths in units of the first mesh's half backlash, time
     tau = wn t with wn = sqrt(k_mean,1 / me1); each mesh (stiffness, waveform, damping, backlash,
-    te_amplitude, phase) with its TE forcing -E'' - A E' - B E split by powers of Omega."""
+    te_amplitude, phase, te_fourier) with its TE forcing -E'' - A E' - B E split by powers of Omega.
+    ``harmonics``: waveform periods per common period, each mesh; ``cycles``: mesh cycles per
+    waveform period (default 1): the sinusoid te_amplitude and Fh run at the mesh frequency."""
     Mz, Cz, Kz = (Phi.T @ X @ Phi for X in (M, Cs, Ks))
     m1 = meshes[0]
     b1 = m1.backlash if m1.backlash is not None else 1.0
@@ -63,20 +65,30 @@ def nondimensional(M, Cs, Ks, Phi, F0, Fh, meshes, harmonics, me1, frequency, la
     def add(order, part, power, vec):
         f = forcing.setdefault(order, {"order": order, "cos": np.zeros((3, nz)), "sin": np.zeros((3, nz))})
         f[part][power] += vec
+    cycles = [1] * len(meshes) if cycles is None else cycles
+
+    def excite(i, order, a, phase):
+        # E = a cos(order W tau + phase) on coordinate i: -E'' - A E' - B E, split by powers of Omega.
+        e = np.zeros(nz)
+        e[i] = a
+        for part, c in (("cos", math.cos(phase)), ("sin", -math.sin(phase))):
+            add(order, part, 2, order * order * c * e)
+            add(order, part, 0, -c * (B @ e))
+        for part, c in (("cos", math.sin(phase)), ("sin", math.cos(phase))):
+            add(order, part, 1, order * c * (A @ e))
     if np.any(Fh):
-        add(harmonics[0], "cos", 0, Minv @ (Phi.T @ Fh) / (b1 * wn ** 2))
+        add(harmonics[0] * cycles[0], "cos", 0, Minv @ (Phi.T @ Fh) / (b1 * wn ** 2))
     out = []
-    for i, (m, k) in enumerate(zip(meshes, harmonics)):
-        a = m.te_amplitude / b1
-        if a:
-            e = np.zeros(nz)
-            e[i] = a
-            # E = a cos(k W tau + phi): -E'' - A E' - B E, split by powers of Omega.
-            for part, c in (("cos", math.cos(m.phase)), ("sin", -math.sin(m.phase))):
-                add(k, part, 2, k * k * c * e)
-                add(k, part, 0, -c * (B @ e))
-            for part, c in (("cos", math.sin(m.phase)), ("sin", math.cos(m.phase))):
-                add(k, part, 1, k * c * (A @ e))
+    for i, (m, k, cyc) in enumerate(zip(meshes, harmonics, cycles)):
+        if m.te_amplitude:
+            excite(i, k * cyc, m.te_amplitude / b1, cyc * m.phase)
+        fourier = getattr(m, "te_fourier", None)
+        if fourier is not None:
+            # sum_h c_h cos(h x) + s_h sin(h x) = sum_h r_h cos(h x - atan2(s_h, c_h)), x the
+            # waveform's phase k W tau + phase.
+            for h, (ch, sh) in enumerate(zip(*fourier), start=1):
+                if ch or sh:
+                    excite(i, h * k, math.hypot(ch, sh) / b1, h * m.phase - math.atan2(sh, ch))
         wave = m.waveform.scaled(1.0 / k1) if m.waveform is not None else Stiffness.constant(m.stiffness / k1)
         out.append(dict(coordinate=i, stiffness=wave, damping=m.damping * wn / k1,
                         half_backlash=(m.backlash or b1) / b1, backlash=m.backlash is not None,

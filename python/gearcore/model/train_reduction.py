@@ -31,6 +31,7 @@ from ..geometry.gear import GearPair
 from ..mesh.energy_method import mesh_stiffness
 from ..mesh.waveform import Stiffness
 from .adhesion import Adhesion
+from .loaded_mesh import loaded_mesh, te_fourier as _te_fourier
 from .system import MOTOR_LAWS
 from .train_matrices import MatrixTrain, coordinates, nondimensional
 from .train_model import TrainModel
@@ -38,7 +39,8 @@ from .train_model import TrainModel
 __all__ = ["TrainBuilder", "mesh_extras"]
 
 
-def mesh_extras(t, a, b, stiffness, base_radii, pair, load, backlash, te_amplitude, phase, teeth):
+def mesh_extras(t, a, b, stiffness, base_radii, pair, load, backlash, te_amplitude, phase, teeth, cycles=1,
+                te_fourier=None):
     """Check add_mesh's nonlinear arguments: (stiffness, base_radii, fields of the mesh record)."""
     waveform = None
     if pair is not None:
@@ -68,8 +70,10 @@ def mesh_extras(t, a, b, stiffness, base_radii, pair, load, backlash, te_amplitu
                 isinstance(z, int) and not isinstance(z, bool) and z >= 1 for z in teeth)):
             raise ValueError(f"teeth must be two positive integers (Z_a, Z_b), got {teeth!r}")
         teeth = tuple(teeth)
+    if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or not 1 <= cycles <= 10**6:
+        raise ValueError(f"cycles must be an integer >= 1 (mesh cycles per waveform period), got {cycles!r}")
     return stiffness, base_radii, dict(waveform=waveform, backlash=backlash, te_amplitude=te, phase=ph,
-                                       teeth=teeth)
+                                       teeth=teeth, cycles=int(cycles), te_fourier=_te_fourier(te_fourier))
 
 
 class TrainBuilder:
@@ -128,10 +132,14 @@ class TrainBuilder:
         self._loads.append(spec)
 
     @classmethod
-    def from_system(cls, system):
+    def from_system(cls, system, contact=None, harmonics=None):
         """The one-pair drive ``system`` (a :class:`gearcore.GearSystem`) built with the builder: its
         :meth:`model` gives the equations of ``system.model`` (pinion and gear on bearings along the
-        line of action for dof 3, rotations only for dof 1).
+        line of action for dof 3, rotations only for dof 1). With ``contact`` (a
+        :class:`gearcore.mesh.LoadedContact`) the mesh takes its stiffness and transmission error
+        from the loaded tooth contact instead (:func:`loaded_mesh`): the excitation period is then
+        the contact's (one pinion revolution where the teeth differ), ``harmonics`` terms of the
+        TE's Fourier series over it.
 
         Returns
         -------
@@ -152,9 +160,14 @@ class TrainBuilder:
         if s.dof == 3:
             t.add_bearing("pinion", ky=s.k1, cy=s.c1)
             t.add_bearing("gear", ky=s.k2, cy=s.c2)
-        t.add_mesh("pinion", "gear", stiffness=s.mesh_stiffness, base_radii=(s.R1, s.R2), pressure_angle_deg=0.0,
-                   backlash=s.backlash, te_amplitude=s.te_amplitude, damping_ratio=s.mesh_damping_ratio,
-                   teeth=(s.Z1, s.Z2))
+        mesh = dict(stiffness=s.mesh_stiffness, te_amplitude=s.te_amplitude)
+        if contact is not None:
+            mesh = loaded_mesh(contact, harmonics)
+            if mesh["teeth"] != (s.Z1, s.Z2):
+                raise ValueError(f"contact: its pair has {mesh['teeth']} teeth, the system {(s.Z1, s.Z2)}")
+            del mesh["teeth"]
+        t.add_mesh("pinion", "gear", base_radii=(s.R1, s.R2), pressure_angle_deg=0.0,
+                   backlash=s.backlash, damping_ratio=s.mesh_damping_ratio, teeth=(s.Z1, s.Z2), **mesh)
         # A harmonic mesh force F is the torques F R1 driving the pinion and F R2 braking the gear.
         h = s.harmonic_force
         if s.motor_torque is not None:
@@ -314,7 +327,8 @@ class TrainBuilder:
         Returns
         -------
         dict
-            ``mesh_frequencies`` (rad/s each), ``harmonics`` (mesh cycles per common period),
+            ``mesh_frequencies`` (rad/s each), ``harmonics`` (waveform periods per common period:
+            mesh cycles where ``cycles`` is 1), ``cycles`` (mesh cycles per waveform period, each mesh),
             ``frequency`` (rad/s, 2 pi / period_s), ``period_s`` (s), ``mesh_periods`` (the period in
             periods of the first mesh).
 
@@ -344,20 +358,24 @@ class TrainBuilder:
                 freqs.append(m.teeth[0] * abs(rel) * w_ref)
         if not freqs[0] > 0:
             raise ValueError("the first mesh does not turn relative to its frame")
+        # The common period holds a whole number of each mesh's waveform periods (cycles mesh
+        # cycles each: a pinion revolution where its teeth differ).
+        cycles = [m.cycles for m in self._meshes]
+        waves = [f / c for f, c in zip(freqs, cycles)]
         ratios = []
-        for i, f in enumerate(freqs):
-            r = Fraction(f / freqs[0]).limit_denominator(100000)
-            if r == 0 or abs(float(r) - f / freqs[0]) > 1e-9 * f / freqs[0]:
+        for i, f in enumerate(waves):
+            r = Fraction(f / waves[0]).limit_denominator(100000)
+            if r == 0 or abs(float(r) - f / waves[0]) > 1e-9 * f / waves[0]:
                 raise ValueError(f"teeth: mesh {i}'s frequency is not a ratio of small integers of the first's "
-                                 f"({f / freqs[0]!r}): the meshes have no common period")
+                                 f"({f / waves[0]!r}): the meshes have no common period")
             ratios.append(r)
         den = math.lcm(*(r.denominator for r in ratios))
         h = [int(r * den) for r in ratios]
         g = math.gcd(*h)
         h = [v // g for v in h]
-        base = freqs[0] / h[0]
-        return {"mesh_frequencies": [float(f) for f in freqs], "harmonics": h, "frequency": float(base),
-                "period_s": float(2.0 * math.pi / base), "mesh_periods": h[0]}
+        base = waves[0] / h[0]
+        return {"mesh_frequencies": [float(f) for f in freqs], "harmonics": h, "cycles": cycles,
+                "frequency": float(base), "period_s": float(2.0 * math.pi / base), "mesh_periods": h[0] * cycles[0]}
 
     def _coordinates(self, M, N, G, idx):
         return coordinates(M, N, G, list(self.dofs))
@@ -424,7 +442,8 @@ class TrainBuilder:
             j, s = balance
             F0[j] -= (v @ F0) / v[j]
         labels = [f"mesh {m.a}-{m.b}" for m in self._meshes] + rest
-        kw = nondimensional(M, Cs, Ks, Phi, F0, Fh, self._meshes, ex["harmonics"], me1, ex["frequency"], labels)
+        kw = nondimensional(M, Cs, Ks, Phi, F0, Fh, self._meshes, ex["harmonics"], me1, ex["frequency"], labels,
+                            cycles=ex["cycles"])
         kw.update(overrides)
         return TrainModel(**kw)
 
