@@ -162,3 +162,30 @@ def test_refusals():
         gearcore.Drivetrain.from_system(system, loaded_contact(other, points=16))
     with pytest.raises(ValueError, match="harmonics"):
         loaded_mesh(loaded_contact(gearcore.paper_pair(), points=16), harmonics=8)
+
+
+def test_a_drive_file_with_contact_sections_runs_on_the_loaded_contact(tmp_path):
+    """Drive.dynamics(): the file's [mesh_relief] and [mesh_errors] give the train of the loaded
+    contact (period one pinion revolution, the grade-6 pitch errors' shaft-order lines in its TE),
+    a file without them the GearSystem itself."""
+    path = tmp_path / "relief.toml"
+    path.write_text(gearcore.presets.paper_file().read_text()
+                    + "\n[mesh_relief]\npinion_tip = 4e-5\npinion_tip_start_roll_deg = 23.0\n"
+                    + "\n[mesh_errors]\npinion_grade = 6\nseed = 3\n")
+    drive = gearcore.config.load_drive(path)
+    assert drive.has_contact_sections
+    train = drive.dynamics(points=16)
+    contact = drive.loaded_contact(points=16)
+    assert contact.cycles == 23
+    ex = train.excitation(1500.0)
+    assert ex["mesh_periods"] == 23 and ex["period_s"] == pytest.approx(60.0 / 1500.0, rel=1e-12)
+    mesh = train._meshes[0]
+    assert mesh.cycles == 23 and mesh.waveform.mean == pytest.approx(contact.stiffness.mean(), rel=1e-12)
+    c, s = mesh.te_fourier
+    e = contact.te - contact.load / contact.stiffness
+    assert math.hypot(c[0], s[0]) == pytest.approx(2 * abs(np.fft.rfft(e)[1]) / e.size, rel=1e-12)
+    assert math.hypot(c[0], s[0]) > 1e-8          # grade 6: about a micrometre of pitch deviation
+    r = gearcore.simulate(train, rpm=1500.0, transient=1, periods=1, samples_per_period=23 * 4)
+    assert r.success and r.settings["mesh_periods"] == 23
+    plain = gearcore.presets.paper_drive()
+    assert not plain.has_contact_sections and plain.dynamics() is plain.system

@@ -124,6 +124,56 @@ class Drive:
         """
         return self.system.model(rpm, **overrides)
 
+    @property
+    def has_contact_sections(self):
+        """True when the drive file gives [mesh_relief], [mesh_errors] or [mesh_fault] entries."""
+        return bool(contact_options(self.data, self.pair))
+
+    def loaded_contact(self, points=16, load=None):
+        """The loaded tooth contact of the drive's pair with its reliefs, errors and faults
+        (:func:`gearcore.mesh.loaded_contact` over the excitation period, ``points`` per mesh cycle,
+        ``load`` N along the line of action, default the pair's nominal load).
+
+        Returns
+        -------
+        gearcore.mesh.LoadedContact
+
+        Examples
+        --------
+        >>> import gearcore
+        >>> gearcore.presets.paper_drive().loaded_contact(points=16).cycles
+        1
+        """
+        from ..mesh.loaded_contact import loaded_contact
+
+        mesh = self.data["mesh"]
+        return loaded_contact(self.pair, load, points, extended_contact=mesh["extended_contact"],
+                              lambda_pinion=mesh["lambda_pinion"], lambda_gear=mesh["lambda_gear"],
+                              **contact_options(self.data, self.pair))
+
+    def dynamics(self, points=16, harmonics=None):
+        """What the analyses take for this drive: the :class:`gearcore.GearSystem` when the file
+        has no contact sections, else the one-pair :class:`gearcore.Drivetrain` whose mesh takes its
+        stiffness and transmission error from :meth:`loaded_contact` (over one pinion revolution
+        where teeth differ; see :meth:`gearcore.Drivetrain.from_system`); every analysis takes
+        either (with ``rpm``).
+
+        Returns
+        -------
+        gearcore.GearSystem or gearcore.Drivetrain
+
+        Examples
+        --------
+        >>> import gearcore
+        >>> type(gearcore.presets.paper_drive().dynamics()).__name__
+        'GearSystem'
+        """
+        if not self.has_contact_sections:
+            return self.system
+        from ..model.drivetrain import Drivetrain
+
+        return Drivetrain.from_system(self.system, self.loaded_contact(points), harmonics)
+
     def to_toml(self):
         return to_toml(self.data)
 

@@ -1,0 +1,75 @@
+# Issue 30's "Done when": a drive file with tip relief and a grade-6 pitch error runs through every
+# command that takes a drive file (cli/parser.py), with small settings: exit 0 and its outputs
+# written. The loaded contact's own commands (ste, harris) use the sections; Drive.dynamics() is
+# the loaded-contact train the API analyses take (tests/model/test_loaded_dynamics.py).
+import pytest
+
+import gearcore
+from gearcore.cli import main
+from gearcore.config import load_drive
+
+EXTRA = """
+[mesh_relief]
+pinion_tip = 4e-5
+pinion_tip_start_roll_deg = 23.0
+
+[mesh_errors]
+pinion_grade = 6
+seed = 3
+"""
+
+# (command, its small settings, a file it must write)
+COMMANDS = [
+    ("stiffness", ["--points", "60"], "mesh_stiffness.npz"),
+    ("simulate", ["--rpm", "1500", "--transient", "20", "--periods", "5"], "response.npz"),
+    ("bifurcation", ["--param", "rpm", "--from", "1400", "--to", "1500", "--points", "2", "--transient", "20",
+                     "--samples", "32", "--lyapunov-periods", "10", "--no-progress"], "bifurcation.npz"),
+    ("continue", ["--param", "rpm", "--from", "1000", "--to", "1050", "--sweep-points", "2", "--transient", "50",
+                  "--max-steps", "3", "--no-progress"], "continuation.npz"),
+    ("kv", ["--from", "1500", "--to", "2000", "--points", "2", "--transient", "20", "--periods", "5",
+            "--no-progress"], "dynamic_factor.npz"),
+    ("lyapunov", ["--rpm", "1500", "--transient", "20", "--periods", "20"], "lyapunov_result.npz"),
+    ("floquet", ["--rpm", "1500", "--transient", "50"], "floquet_result.npz"),
+    ("attractors", ["--rpm", "1500", "--starts", "2", "--transient", "20", "--samples", "32",
+                    "--lyapunov-periods", "10"], "attractors_result.npz"),
+    ("basins", ["--rpm", "1500", "--w3", "0", "2", "2", "--dw3", "-1", "1", "2", "--transient", "20",
+                "--samples", "32", "--lyapunov-periods", "10"], "basins_result.npz"),
+    ("regime-map", ["--x", "rpm", "1400", "1500", "2", "--y", "K", "2", "2", "1", "--transient", "20",
+                    "--samples", "32", "--lyapunov-periods", "10", "--no-progress"], "regime_map_result.npz"),
+    ("modes", [], "modes.md"),
+    ("runup", ["--from", "1000", "--to", "1100", "--duration", "0.02"], "runup.npz"),
+    ("report", ["--quick"], "report.md"),
+    ("ste", ["--points", "16"], "ste.npz"),
+    ("harris", ["--points", "16", "--loads", "3"], "harris.npz"),
+]
+
+
+@pytest.fixture(scope="module")
+def drive_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("contact") / "relief.toml"
+    path.write_text(gearcore.presets.paper_file().read_text() + EXTRA)
+    return path
+
+
+def test_the_file_has_its_sections(drive_file):
+    drive = load_drive(drive_file)
+    assert drive.has_contact_sections and drive.loaded_contact(points=16).cycles == 23
+
+
+def test_every_drive_file_command_is_listed():
+    """The list above covers each subcommand of cli/parser.py that takes a drive file."""
+    from gearcore.cli.parser import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
+    takes = {name for name, p in sub.choices.items()
+             if any(a.dest == "config" for a in p._actions) or any(a.dest == "drive" for a in p._actions)}
+    assert takes - {"keys", "preset"} - {"paper"} == {c for c, _, _ in COMMANDS}
+
+
+@pytest.mark.parametrize("command,settings,written", COMMANDS, ids=[c[0] for c in COMMANDS])
+def test_command_runs_on_the_file(drive_file, tmp_path, command, settings, written):
+    out = tmp_path / command
+    assert main([command, str(drive_file), *settings, "--out", str(out)]) == 0
+    files = sorted(f.name for f in out.iterdir() if f.is_file() and f.stat().st_size > 0)
+    assert written in files, files
