@@ -151,12 +151,14 @@ class Drive:
                               lambda_pinion=mesh["lambda_pinion"], lambda_gear=mesh["lambda_gear"],
                               **contact_options(self.data, self.pair))
 
-    def dynamics(self, points=16, harmonics=None):
+    def dynamics(self, points=16, harmonics=None, load=None):
         """What the analyses take for this drive: the :class:`gearcore.GearSystem` when the file
         has no contact sections, else the one-pair :class:`gearcore.Drivetrain` whose mesh takes its
         stiffness and transmission error from :meth:`loaded_contact` (over one pinion revolution
         where teeth differ; see :meth:`gearcore.Drivetrain.from_system`); every analysis takes
-        either (with ``rpm``).
+        either (with ``rpm``). The contact is solved at ``load`` (N, default the pair's nominal
+        load): the dynamics linearise the contact about it, so give the mean mesh force at the
+        speeds of interest (``system.mean_mesh_force(rpm)``) where the motor's law moves it.
 
         Returns
         -------
@@ -172,7 +174,7 @@ class Drive:
             return self.system
         from ..model.drivetrain import Drivetrain
 
-        return Drivetrain.from_system(self.system, self.loaded_contact(points), harmonics)
+        return Drivetrain.from_system(self.system, self.loaded_contact(points, load), harmonics)
 
     def to_toml(self):
         return to_toml(self.data)
