@@ -285,7 +285,8 @@ class Drivetrain(TrainBuilder):
         For :meth:`model`: ``pair`` (a :class:`gearcore.GearPair`: the stiffness by the energy method
         at ``load`` N, base radii and teeth from it), half ``backlash`` (m; None: permanent contact),
         ``te_amplitude`` (m), ``damping_ratio`` (c = 2 zeta sqrt(k_mean m_e), instead of ``damping``),
-        ``phase`` (rad of the mesh cycle) and ``teeth = (Z_a, Z_b)``. ``cycles`` (mesh cycles in one
+        ``phase`` (rad of the waveform period below: the mesh cycle where ``cycles`` is 1) and
+        ``teeth = (Z_a, Z_b)``. ``cycles`` (mesh cycles in one
         period of the stiffness waveform: Z_a for a waveform over a pinion revolution, whose teeth
         differ) and ``te_fourier = (cos, sin)``: the transmission error as a Fourier series over that
         period, e(t) = sum_h cos[h-1] cos(h w t) + sin[h-1] sin(h w t) (m, w the mesh frequency
