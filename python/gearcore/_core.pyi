@@ -1,7 +1,7 @@
 # Typed stub of gearcore's compiled extension (bindings/*.cpp). Internal API: users call the
 # gearcore package. tests/test_core_stub.py checks that every name here exists in the module and
 # that the module has no public name missing here.
-from typing import Any, Callable, Optional, Sequence
+from typing import Any, Callable, Optional, Sequence, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -125,8 +125,41 @@ class ModelParams:
     backlash: bool
     def __init__(self) -> None: ...
 
+class TrainMesh:
+    coordinate: int
+    damping: float
+    half_backlash: float
+    backlash: bool
+    harmonic: int
+    phase: float
+    gain: list[float]
+    def __init__(self) -> None: ...
+
+class TrainHarmonic:
+    order: int
+    cos: list[float]
+    sin: list[float]
+    def __init__(self) -> None: ...
+
+class TrainParams:
+    n: int
+    A: list[float]
+    B: list[float]
+    f0: list[float]
+    forcing: list[TrainHarmonic]
+    meshes: list[TrainMesh]
+    Omega: float
+    def __init__(self) -> None: ...
+
 class Model:
+    @overload
     def __init__(self, params: ModelParams, stiffness: Stiffness) -> None: ...
+    @overload
+    def __init__(self, params: TrainParams, stiffness: Sequence[Stiffness]) -> None: ...
+    is_train: bool
+    n_meshes: int
+    n_pieces: int
+    def rhs_at(self, tau: float, y: ArrayLike) -> np.ndarray: ...
     dim: int
     period: float
     jacobian_trace: float

@@ -2,6 +2,8 @@
 # command that takes a drive file (cli/parser.py), with small settings: exit 0 and its outputs
 # written. The loaded contact's own commands (ste, harris) use the sections; Drive.dynamics() is
 # the loaded-contact train the API analyses take (tests/model/test_loaded_dynamics.py).
+import os
+
 import pytest
 
 import gearcore
@@ -21,15 +23,17 @@ seed = 3
 # (command, its small settings, a file it must write)
 COMMANDS = [
     ("stiffness", ["--points", "60"], "mesh_stiffness.npz"),
-    ("simulate", ["--rpm", "1500", "--transient", "20", "--periods", "5"], "response.npz"),
-    ("bifurcation", ["--param", "rpm", "--from", "1400", "--to", "1500", "--points", "2", "--transient", "20",
-                     "--samples", "32", "--lyapunov-periods", "10", "--no-progress"], "bifurcation.npz"),
+    # simulate, bifurcation, lyapunov and floquet run the loaded-contact train, whose period is a
+    # pinion revolution (23 mesh periods): their settings count revolutions, hence smaller.
+    ("simulate", ["--rpm", "1500", "--transient", "2", "--periods", "1"], "response.npz"),
+    ("bifurcation", ["--param", "rpm", "--from", "1400", "--to", "1500", "--points", "2", "--transient", "1",
+                     "--samples", "32", "--lyapunov-periods", "1", "--no-progress"], "bifurcation.npz"),
     ("continue", ["--param", "rpm", "--from", "1000", "--to", "1050", "--sweep-points", "2", "--transient", "50",
                   "--max-steps", "3", "--no-progress"], "continuation.npz"),
     ("kv", ["--from", "1500", "--to", "2000", "--points", "2", "--transient", "20", "--periods", "5",
             "--no-progress"], "dynamic_factor.npz"),
-    ("lyapunov", ["--rpm", "1500", "--transient", "20", "--periods", "20"], "lyapunov_result.npz"),
-    ("floquet", ["--rpm", "1500", "--transient", "50"], "floquet_result.npz"),
+    ("lyapunov", ["--rpm", "1500", "--transient", "2", "--periods", "2"], "lyapunov_result.npz"),
+    ("floquet", ["--rpm", "1500", "--transient", "3"], "floquet_result.npz"),
     ("attractors", ["--rpm", "1500", "--starts", "2", "--transient", "20", "--samples", "32",
                     "--lyapunov-periods", "10"], "attractors_result.npz"),
     ("basins", ["--rpm", "1500", "--w3", "0", "2", "2", "--dw3", "-1", "1", "2", "--transient", "20",
@@ -67,8 +71,16 @@ def test_every_drive_file_command_is_listed():
     assert takes - {"keys", "preset"} - {"paper"} == {c for c, _, _ in COMMANDS}
 
 
+# Floquet shooting of the loaded-contact train (6 x 6 tangents over a pinion revolution of 23 mesh
+# periods, 368 stiffness pieces) takes 60-80 s a point here: `floquet`, and `bifurcation` (which
+# shoots every point), run only with GEARCORE_SLOW=1, keeping scripts/test.sh short.
+_SLOW = {"bifurcation", "floquet"}
+
+
 @pytest.mark.parametrize("command,settings,written", COMMANDS, ids=[c[0] for c in COMMANDS])
 def test_command_runs_on_the_file(drive_file, tmp_path, command, settings, written):
+    if command in _SLOW and not os.environ.get("GEARCORE_SLOW"):
+        pytest.skip("a minute or more a point on the loaded-contact train: GEARCORE_SLOW=1 runs it")
     out = tmp_path / command
     assert main([command, str(drive_file), *settings, "--out", str(out)]) == 0
     files = sorted(f.name for f in out.iterdir() if f.is_file() and f.stat().st_size > 0)

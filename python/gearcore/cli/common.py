@@ -120,11 +120,16 @@ def _is_train_file(config):
         return False  # the one-pair loader says what is wrong with it
 
 
-def train_of(config):
-    """The :class:`gearcore.Drivetrain` of ``config`` if it is a drivetrain file, else None; a bad
-    entry is one ValueError naming the file, the table, its number and the key."""
+def train_of(config, contact=True):
+    """The :class:`gearcore.Drivetrain` of ``config`` if it is a drivetrain file, or (``contact``) a
+    one-pair drive file with [mesh_relief], [mesh_errors] or [mesh_fault] sections, whose mesh then
+    takes its stiffness and transmission error from the loaded contact (``Drive.dynamics``); else
+    None. A bad entry is one ValueError naming the file, the table, its number and the key."""
     if not _is_train_file(config):
-        return None
+        if not contact:
+            return None
+        drive = _load(config)
+        return drive.dynamics() if drive.has_contact_sections else None
     from ..io.drivetrain_file import load_drivetrain
 
     try:
@@ -151,7 +156,13 @@ def _start(args):
     """The common start of a command that draws: the Agg backend, the drive and the output folder."""
     _matplotlib()
     refuse_train(args.config, args.command)
-    return _load(args.config), _out(args.out)
+    drive = _load(args.config)
+    if drive.has_contact_sections and args.command not in TRAIN_COMMANDS + ("ste", "harris", "stiffness"):
+        # Said, not hidden: these commands run the pair's model, whose TE is the sinusoid.
+        print(f"gearcore {args.command}: warning: {args.config}: the contact sections ([mesh_relief], "
+              f"[mesh_errors], [mesh_fault]) enter {', '.join(TRAIN_COMMANDS[1:])} and ste, harris; "
+              f"`{args.command}` runs the pair's model with the sinusoidal TE", file=sys.stderr)
+    return drive, _out(args.out)
 
 
 def _save_figure(fig, path):

@@ -86,7 +86,7 @@ def _modes(args):
 
     from ..analysis.modes import campbell
 
-    train = train_of(args.config)
+    train = train_of(args.config, contact=False)
     if train is not None:
         from . import train_commands
 
