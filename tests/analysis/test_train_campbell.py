@@ -63,8 +63,14 @@ def test_two_stage_second_mesh_order_from_the_tooth_counts():
             inside = (expect >= 200.0) & (expect <= 3000.0)
             np.testing.assert_allclose(c.crossings[i, k][inside], expect[inside], rtol=1e-13)
             assert np.isnan(c.crossings[i, k][~inside]).all()
+
+
+def test_two_stage_campbell_as_xarray():
+    pytest.importorskip("xarray")  # optional: the sanitized CI venv has none
+    c = gearcore.campbell(gearcore.presets.drivetrain("two_stage"), [200.0, 3000.0], orders=[1, 2])
     ds = c.to_xarray()
     assert ds["crossing_rpm"].dims == ("mesh", "order", "mode") and ds["slope"].attrs["units"] == "Hz/rpm"
+    np.testing.assert_array_equal(ds["crossing_rpm"].values, c.crossings)
 
 
 def test_plot_and_repr(tmp_path):
