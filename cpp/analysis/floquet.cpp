@@ -139,7 +139,8 @@ FloquetResult newton_shooting(const Model& model, const std::vector<std::vector<
   std::ostringstream why;
   std::exception_ptr solver_error;
   bool integrator_limited = false;
-  for (size_t g = 0; g < guesses.size() && !r.converged; ++g) {
+  bool stop = false;
+  for (size_t g = 0; g < guesses.size() && !r.converged && !stop; ++g) {
     if (guesses[g].size() != static_cast<size_t>(n)) throw InvalidArgument("a Floquet guess must have dim() components");
     bool finite = true;
     for (double v : guesses[g]) finite = finite && std::isfinite(v);
@@ -175,9 +176,13 @@ FloquetResult newton_shooting(const Model& model, const std::vector<std::vector<
       }
       // Backtracking line search on |F|_inf (Armijo with a small slope factor): accept the first
       // step that decreases the residual norm, halving up to 30 times.
+      // Within the integrator's reach of the orbit the residual is the integrator's noise, which no
+      // step length lowers reliably: a few halvings, not 30 shots (each with its tangents).
+      const bool at_accuracy = cur.residual <= floquet_achievable_tol(o);
+      const int halvings = at_accuracy ? 3 : 30;
       double alpha = 1.0;
       bool accepted = false;
-      for (int h = 0; h < 30; ++h, alpha *= 0.5) {
+      for (int h = 0; h < halvings; ++h, alpha *= 0.5) {
         Shot trial = shoot(model, cur.x + alpha * dx, o.n, flow);
         if (!trial.ok) integrator_limited = true;
         if (trial.ok && trial.fnorm <= (1.0 - 1e-4 * alpha) * cur.fnorm) {
@@ -188,6 +193,8 @@ FloquetResult newton_shooting(const Model& model, const std::vector<std::vector<
       }
       if (!accepted) {
         why << "guess " << g << ": line search failed at residual " << cur.residual << "; ";
+        // Another guess would end at the same orbit and the same noise floor.
+        if (at_accuracy) stop = true;
         break;
       }
     }

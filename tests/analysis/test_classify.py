@@ -33,6 +33,14 @@ def test_rule_needs_the_exponent_outside_its_error_bar():
     assert class_of(3, "ok", 1.0, 0.0) == "P3" and class_of(-1, "failed", 1.0, 0.0) == "failed"
 
 
+def test_an_infinite_error_bar_is_undecided_without_overflow():
+    # A one-period window has no error estimate (inf): the exponent is undecided, not chaos, and
+    # no overflow (inf had been turned into the largest double, whose multiple overflowed).
+    with np.errstate(over="raise"):
+        got = lyapunov_decided(np.array([0.5, CHAOS_THRESHOLD / 2, 0.5]), np.array([np.inf, np.inf, np.nan]))
+    assert got.tolist() == [False, True, True]
+
+
 def test_metro_torus_is_quasi_periodic_and_chaos_stays_chaos(metro_sweep):
     drive, r = metro_sweep
     assert r.period.tolist() == [0, 0]

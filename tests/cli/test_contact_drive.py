@@ -2,8 +2,6 @@
 # command that takes a drive file (cli/parser.py), with small settings: exit 0 and its outputs
 # written. The loaded contact's own commands (ste, harris) use the sections; Drive.dynamics() is
 # the loaded-contact train the API analyses take (tests/model/test_loaded_dynamics.py).
-import os
-
 import pytest
 
 import gearcore
@@ -71,16 +69,8 @@ def test_every_drive_file_command_is_listed():
     assert takes - {"keys", "preset"} - {"paper"} == {c for c, _, _ in COMMANDS}
 
 
-# Floquet shooting of the loaded-contact train (6 x 6 tangents over a pinion revolution of 23 mesh
-# periods, 368 stiffness pieces) takes 60-80 s a point here: `floquet`, and `bifurcation` (which
-# shoots every point), run only with GEARCORE_SLOW=1, keeping scripts/test.sh short.
-_SLOW = {"bifurcation", "floquet"}
-
-
 @pytest.mark.parametrize("command,settings,written", COMMANDS, ids=[c[0] for c in COMMANDS])
 def test_command_runs_on_the_file(drive_file, tmp_path, command, settings, written):
-    if command in _SLOW and not os.environ.get("GEARCORE_SLOW"):
-        pytest.skip("a minute or more a point on the loaded-contact train: GEARCORE_SLOW=1 runs it")
     out = tmp_path / command
     assert main([command, str(drive_file), *settings, "--out", str(out)]) == 0
     files = sorted(f.name for f in out.iterdir() if f.is_file() and f.stat().st_size > 0)

@@ -63,9 +63,15 @@ def test_bifurcation_lyapunov_floquet_on_the_train(train_file, tmp_path):
                  "--out", str(out)]) == 0
     data = np.load(out / "bifurcation.npz")
     np.testing.assert_array_equal(data["values"], [1200.0, 1800.0])
-    r = gearcore.bifurcation(gearcore.load_drivetrain(train_file), "rpm", [1200.0, 1800.0], transient=10,
-                             samples=32, lyapunov=True, lyapunov_periods=10, floquet=True, method="dop853")
+    # The CLI's sweep runs on the propagator (its default), which covers trains: the API's sweep on
+    # it bit for bit, and dop853's within the two integrators' accuracy.
+    kw = dict(transient=10, samples=32, lyapunov=True, lyapunov_periods=10, floquet=True)
+    train = gearcore.load_drivetrain(train_file)
+    r = gearcore.bifurcation(train, "rpm", [1200.0, 1800.0], method="propagator", **kw)
     np.testing.assert_array_equal(data["poincare"], r.poincare)
+    d = gearcore.bifurcation(train, "rpm", [1200.0, 1800.0], method="dop853", **kw)
+    np.testing.assert_allclose(d.poincare, r.poincare, rtol=0, atol=1e-8 * np.abs(r.poincare).max())
+    np.testing.assert_array_equal(d.period, r.period)
     assert (out / "regimes.md").exists()
 
     assert main(["lyapunov", str(train_file), "--rpm", "1500", "--transient", "10", "--periods", "20",

@@ -143,6 +143,48 @@ def test_condition_indicators_rise_with_a_crack():
     assert out["cracked"]["rms"] > out["healthy"]["rms"]
 
 
+def _orbit_response(faults, rpm=1500.0, revolutions=4):
+    """The 3-DOF pair's steady response over ``revolutions`` pinion revolutions, started on its
+    periodic orbit (Floquet shooting on the propagator): the bearing modes need no settling."""
+    system = gearcore.presets.paper().replace(te_amplitude=0.0)
+    contact = loaded_contact(gearcore.paper_pair(), points=16, cycles=23, faults=faults, extended_contact=False)
+    model = gearcore.Drivetrain.from_system(system, contact).model(rpm)
+    orbit = gearcore.floquet(model, transient=2, method="propagator")
+    assert orbit.status == "ok" and orbit.stable
+    r = gearcore.simulate(model, y0=orbit.orbit, transient=0, periods=revolutions, samples_per_period=23 * 8,
+                          method="propagator")
+    assert model.labels == ["mesh pinion-gear", "pinion.y", "gear.y"] and (r.contact == 1).all()
+    # The orbit repeats: the state after the revolutions is where they began.
+    np.testing.assert_allclose(r.y_final, orbit.orbit, atol=1e-10 * np.abs(orbit.orbit).max())
+    return r.y[:, 0::2]
+
+
+def test_cracked_tooth_sidebands_on_the_lateral_torsional_pair():
+    """The 3-DOF pair (mesh deflection and both bearings' lateral motion): a cracked pinion tooth
+    puts lines at shaft orders 22, 24 and 1 in the dynamic TE and in each bearing's motion; the
+    healthy pair's orbit repeats every mesh cycle (lines at rounding level); kurtosis and FM4 of the
+    dynamic TE rise with the crack."""
+    rev = 4
+    healthy, cracked = _orbit_response([], revolutions=rev), _orbit_response([RootCrack("pinion", 0, 4e-3)],
+                                                                               revolutions=rev)
+    for q, low in ((healthy, False), (cracked, True)):
+        for j in range(3):
+            spec = np.abs(np.fft.rfft(q[:, j])) / q.shape[0]
+            side = (spec[22 * rev] + spec[24 * rev]) / spec[23 * rev]
+            if low:
+                assert side > 2e-3, (j, side)
+            else:
+                assert side < 1e-9 and spec[rev] / spec[23 * rev] < 1e-9, (j, side)
+        spec = np.abs(np.fft.rfft(q[:, 0])) / q.shape[0]
+        assert (spec[rev] / spec[23 * rev] > 5e-3) == low
+    noise = np.random.default_rng(1).normal(size=healthy.shape[0])
+    ci = {name: condition_indicators(q[:, 0] + 1e-4 * q[:, 0].std() * noise, 23, revolutions=rev)
+          for name, q in (("healthy", healthy), ("cracked", cracked))}
+    assert 2.5 < ci["healthy"]["fm4"] < 3.5
+    assert ci["cracked"]["fm4"] > 1.5 * ci["healthy"]["fm4"]
+    assert ci["cracked"]["kurtosis"] > ci["healthy"]["kurtosis"]
+
+
 def test_refusals():
     system = gearcore.presets.paper()
     t = gearcore.Drivetrain()

@@ -39,7 +39,10 @@ def lyapunov_decided(lyapunov, error):
     (False, True)
     """
     lam = np.asarray(lyapunov, dtype=float)
-    err = np.nan_to_num(np.asarray(error, dtype=float), nan=0.0)
+    err = np.asarray(error, dtype=float)
+    # nan_to_num would also turn an infinite error bar (a window too short to estimate one) into
+    # the largest double, whose CHAOS_MARGIN multiple overflows: infinity stays, undecided.
+    err = np.where(np.isnan(err), 0.0, err)
     return ~(lam > CHAOS_THRESHOLD) | (lam > CHAOS_MARGIN * err)
 
 

@@ -122,12 +122,10 @@ def bifurcation(args, train):
     _matplotlib()
     out = _out(args.out)
     values = np.linspace(args.start_value, args.stop_value, args.points)
-    # The propagator's tables cover the one pair: a sweep of a train takes dop853 (--method's help).
-    method = "dop853" if args.method == "propagator" else args.method
     t0 = time.perf_counter()
     r = sweep(train, "rpm", values, progress=not args.no_progress, transient=args.transient, samples=args.samples,
               threads=args.threads, start=args.start, lyapunov=True, lyapunov_periods=args.lyapunov_periods,
-              floquet=True, method=method)
+              floquet=True, method=args.method)
     seconds = time.perf_counter() - t0
     for plot, name in ((plot_bifurcation, "bifurcation.png"), (plot_lyapunov, "lyapunov.png"),
                        (plot_floquet_max, "floquet_max.png")):
