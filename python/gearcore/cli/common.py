@@ -20,7 +20,7 @@ else:  # pragma: no cover
 __all__ = ["TRAIN_COMMANDS", "check_output_folder", "finite", "refuse_train", "train_of", "whole"]
 
 # The commands that take a drivetrain file (cli/train_commands.py).
-TRAIN_COMMANDS = ("modes", "simulate", "bifurcation", "lyapunov", "floquet")
+TRAIN_COMMANDS = ("modes", "simulate", "bifurcation", "lyapunov", "floquet", "runup")
 
 _STAGED = []  # (temporary, final) paths of the running command's outputs
 

@@ -6,8 +6,8 @@ import os
 import time
 
 from .common import finite, whole
-from .common import (_drive_name, _load, _matplotlib, _meta, _out, _save_figure, _savez, _write_text, check_output_folder,
-                     refuse_train, train_of)
+from .common import (_drive_name, _is_train_file, _load, _matplotlib, _meta, _out, _save_figure, _savez, _write_text,
+                     check_output_folder, refuse_train, train_of)
 
 __all__ = ["register"]
 
@@ -43,7 +43,7 @@ def register(sub):
     p.add_argument("--to", type=finite, required=True, dest="stop_value", help="pinion speed at the end (rpm)")
     p.add_argument("--duration", type=finite, required=True, help="length of the ramp (s)")
     p.add_argument("--samples-per-period", type=whole, default=16, dest="samples_per_period",
-                   help="samples per mesh period")
+                   help="samples per mesh period (of the first mesh on a train)")
     p.add_argument("--block", type=whole, default=32, help="mesh periods per spectrum of the waterfall")
     p.add_argument("--load-step", type=finite, nargs=2, action="append", default=[], dest="load_steps",
                    metavar=("TIME", "FACTOR"), help="from TIME (s) on, the torques times FACTOR (repeatable)")
@@ -111,13 +111,14 @@ def _modes(args):
 
 
 def _runup(args):
-    pass
-
     from ..analysis.runup import runup
 
     _matplotlib()
-    refuse_train(args.config, "runup")
-    drive = _load(_drive_name(args.config))
+    # A drivetrain file, or a drive file with contact sections (its loaded-contact train), runs the
+    # train period by period of its common period (analysis/train_runup.py); every option applies.
+    train = train_of(args.config)
+    pair = None if train is not None and _is_train_file(args.config) else _load(_drive_name(args.config))
+    drive = train if train is not None else pair
     check_output_folder(args.out)
     start = time.perf_counter()
     r = runup(drive, args.start_value, args.stop_value, args.duration, load_steps=[tuple(s) for s in args.load_steps],
@@ -127,11 +128,23 @@ def _runup(args):
     block = max(2, min(args.block, len(r.period_rpm) // 2))
     _save_figure(r.plot(block=block), os.path.join(out, "runup.png"))
     rpm, orders, amp = r.waterfall(block)
+    if train is None:
+        extra, meta, periods = {}, _meta(drive, **r.settings), f"{len(r.period_rpm)} mesh periods"
+    else:
+        import numpy as np
+
+        from .train_commands import _meta as train_meta
+
+        extra = dict(deflections=r.deflections, meshes=np.array(r.meshes), mesh_periods=r.mesh_periods)
+        meta = train_meta(train, **r.settings)
+        H = r.mesh_periods
+        periods = (f"{len(r.period_rpm)} mesh periods" if H == 1 else
+                   f"{len(r.period_rpm) // H} periods of the train ({H} mesh periods each)") + f", {len(r.meshes)} mesh(es)"
     _savez(os.path.join(out, "runup.npz"), t=r.t, rpm=r.rpm, te=r.te, force=r.force, contact=r.contact,
-             period_start=r.period_start, period_rpm=r.period_rpm, waterfall_rpm=rpm, waterfall_orders=orders,
-             waterfall_amplitude=amp, **_meta(drive, **r.settings))
+           period_start=r.period_start, period_rpm=r.period_rpm, waterfall_rpm=rpm, waterfall_orders=orders,
+           waterfall_amplitude=amp, **extra, **meta)
     state = "" if r.success else f" ({r.message})"
-    print(f"gearcore runup: {drive.name}: {r.period_rpm[0]:.0f} -> {r.period_rpm[-1]:.0f} rpm over {args.duration:g} s, "
-          f"{len(r.period_rpm)} mesh periods, TE {r.te.min() * 1e6:.2f} to {r.te.max() * 1e6:.2f} um, force max "
+    print(f"gearcore runup: {(pair or train).name}: {r.period_rpm[0]:.0f} -> {r.period_rpm[-1]:.0f} rpm over {args.duration:g} s, "
+          f"{periods}, TE {r.te.min() * 1e6:.2f} to {r.te.max() * 1e6:.2f} um, force max "
           f"{r.force.max() * 1e-3:.3f} kN{state}; {elapsed:.1f} s; wrote {out}")
     return 0 if r.success else 1
