@@ -41,7 +41,8 @@ COMMANDS = [
     ("regime-map", ["--x", "rpm", "1400", "1500", "2", "--y", "K", "2", "2", "1", "--transient", "20",
                     "--samples", "32", "--lyapunov-periods", "10", "--no-progress"], "regime_map_result.npz"),
     ("modes", [], "modes.md"),
-    ("runup", ["--from", "1000", "--to", "1100", "--duration", "0.02"], "runup.npz"),
+    # runup runs the train too: a revolution (0.06 s at 1000 rpm) at least.
+    ("runup", ["--from", "1000", "--to", "1100", "--duration", "0.07", "--samples-per-period", "4"], "runup.npz"),
     ("report", ["--quick"], "report.md"),
     ("ste", ["--points", "16"], "ste.npz"),
     ("harris", ["--points", "16", "--loads", "3"], "harris.npz"),

@@ -1,5 +1,6 @@
 # Run-up and coast-down of a GearSystem: a speed ramp (and load steps) cut into mesh periods whose
 # boundaries lie where the ramp's integrated mesh phase reaches 2 pi k; the C++ core integrates them.
+# A train's run-up is dispatched to train_runup.py (its common period in place of the mesh period).
 """Run-ups and coast-downs (:func:`runup`) and their order spectrum over speed (waterfall).
 
 The scheme: the mesh phase of the continuous ramp rpm(t) is phi(t) = 2 pi Z1 / 60 * int rpm dt. Mesh
@@ -50,18 +51,24 @@ def runup(system, rpm_from, rpm_to, duration, *, load_steps=(), samples_per_peri
 
     Parameters
     ----------
-    system : gearcore.GearSystem or drive
+    system : gearcore.GearSystem, drive, gearcore.Drivetrain or a train in matrix form
+        A train (``Drivetrain``, ``Drivetrain.from_matrices``, a drive file's loaded-contact train
+        ``Drive.dynamics()``) runs period by period of its common period
+        (:func:`gearcore.analysis.train_runup.train_runup`); a ``TrainModel`` is refused (it has
+        no speed in rpm nor load laws).
     rpm_from, rpm_to : float
-        Pinion speed (rpm) at the start and the end of the ramp (equal: a dwell at one speed).
+        Pinion speed (rpm) at the start and the end of the ramp (equal: a dwell at one speed); for a
+        train the speed of its first mesh's first body.
     duration : float
         Length of the ramp (s).
     load_steps : sequence of (float, float)
         ``(time in s, factor)``: from that time on, the drive's torques (motor and load, so the mean
         mesh force) are ``factor`` times the steady ones at the current speed.
     samples_per_period : int
-        Uniform samples in each mesh period (phase 0 included).
+        Uniform samples in each mesh period (phase 0 included); of the first mesh for a train.
     y0 : array (2*dof,), optional
-        Nondimensional initial state; default: at rest with the static mesh deflection at rpm_from.
+        Nondimensional initial state (a train's: of ``train.model(rpm)``); default: at rest with the
+        static mesh deflection at rpm_from.
     method, rtol, atol, integrator
         The integrator, as in :func:`gearcore.simulate`; default "dop853" (the propagator would
         rebuild its table for every period's speed).
@@ -76,7 +83,9 @@ def runup(system, rpm_from, rpm_to, duration, *, load_steps=(), samples_per_peri
     -----
     Mesh period by mesh period, each at its own steady speed (module docstring): the period
     boundaries fall where the ramp's mesh phase is 2 pi k, the speed is held within a period. A ramp
-    of one speed reproduces :func:`gearcore.simulate` at that speed (tested to 1e-9).
+    of one speed reproduces :func:`gearcore.simulate` at that speed (tested to 1e-9). A train holds
+    the speed over its common period (``mesh_periods`` mesh periods of its first mesh: one for the
+    builder's pair, whose run-up is the pair's to 1e-13; a pinion revolution for a loaded contact).
 
     Examples
     --------
@@ -84,6 +93,9 @@ def runup(system, rpm_from, rpm_to, duration, *, load_steps=(), samples_per_peri
     >>> r = gearcore.runup(gearcore.presets.paper(), 1000.0, 1200.0, 0.05, samples_per_period=8)
     >>> r.success, bool(r.period_rpm[0] < r.period_rpm[-1])
     (True, True)
+    >>> t = gearcore.Drivetrain.from_system(gearcore.presets.paper())    # the same pair as a train
+    >>> gearcore.runup(t, 1000.0, 1200.0, 0.05, samples_per_period=8).mesh_periods
+    1
     """
     if isinstance(system, SYSTEMS + (TrainModel,)) and not isinstance(system, GearSystem):
         # A train (or a TrainModel, which train_runup refuses in one line): its own module.
