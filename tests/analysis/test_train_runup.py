@@ -98,6 +98,20 @@ def test_the_builders_pair_runs_up_as_the_pair(dof):
     assert r.settings["load_steps"] == [(0.1, 0.9)] and r.settings["mesh_periods"] == 1
 
 
+def test_a_diverging_train_ends_where_the_pair_does():
+    """A bound the response passes: status 1, the arrays up to the sample where the pair's run-up
+    (integrator= with its bound, as for the pair) stops too."""
+    s = gearcore.presets.paper()
+    y0 = np.array(gearcore._core.default_initial_state(s.model(1000.0)._core))
+    io = gearcore.IntegratorOptions(method="dop853", bound=1.6)
+    r = gearcore.runup(gearcore.Drivetrain.from_system(s), 1000.0, 1400.0, 0.25, y0=y0[PERM], samples_per_period=8,
+                       integrator=io)
+    p = gearcore.runup(s, 1000.0, 1400.0, 0.25, y0=y0, samples_per_period=8, integrator=io)
+    assert r.status == p.status == 1 and not r.success and "exceeds the bound 1.6" in r.message
+    assert len(r.t) == len(p.t) > 0 and len(r.period_rpm) == len(p.period_rpm) and len(r.rpm) == len(r.t)
+    np.testing.assert_allclose(r.te, p.te, rtol=0, atol=1e-9 * np.abs(p.te).max())
+
+
 def test_the_contact_train_follows_the_ramp(contact_train):
     """The loaded contact's period is a pinion revolution: 23 mesh periods at one speed each, whose
     starts lie where the ramp's revolutions are whole and whose speed is the ramp's mean over them."""

@@ -58,7 +58,8 @@ def test_runup_of_a_contact_drive_file_runs_its_loaded_contact(tmp_path):
 @pytest.mark.parametrize("argv, says", [
     (["--from", "1000", "--to", "1500", "--duration", "1e-5"], "duration = 1e-05 s is shorter than one period"),
     (["--from", "0", "--to", "1500", "--duration", "0.1"], "rpm_from"),
-    (["--from", "1000", "--to", "1500", "--duration", "0.1", "--samples-per-period", "0"], "--samples-per-period must be >= 1"),
+    (["--from", "1000", "--to", "1500", "--duration", "0.1", "--samples-per-period", "0"],
+     "--samples-per-period must be >= 1"),
 ])
 def test_bad_input_is_one_line(train_file, tmp_path, capsys, argv, says):
     out = tmp_path / "o"

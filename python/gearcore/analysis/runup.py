@@ -46,7 +46,7 @@ def _period_bounds(system, rpm_from, rpm_to, duration):
 
 
 def runup(system, rpm_from, rpm_to, duration, *, load_steps=(), samples_per_period=16, y0=None,
-          method="dop853", rtol=None, atol=None, integrator=None):
+          method=None, rtol=None, atol=None, integrator=None):
     """Run-up (rpm_to > rpm_from) or coast-down (rpm_to < rpm_from) over a linear speed ramp.
 
     Parameters

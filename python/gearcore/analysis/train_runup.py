@@ -61,7 +61,7 @@ def _natural_frequencies(model, wn):
 
 
 def train_runup(train, rpm_from, rpm_to, duration, *, load_steps=(), samples_per_period=16, y0=None,
-                method="dop853", rtol=None, atol=None, integrator=None):
+                method=None, rtol=None, atol=None, integrator=None):
     """Run-up or coast-down of a train over a linear ramp of ``rpm`` (the speed of its first mesh's
     first body), common period by common period (module docstring).
 
@@ -136,7 +136,8 @@ def train_runup(train, rpm_from, rpm_to, duration, *, load_steps=(), samples_per
     settings = dict(rpm_from=rpm_from, rpm_to=rpm_to, duration=duration, load_steps=steps,
                     samples_per_period=spp, mesh_periods=H, period_s=ex["period_s"], **io.as_dict(),
                     version=_core.__version__)
-    return RunupResult(t=t, rpm=np.repeat(prpm[:len(ts_)], spp * H)[: len(t)], te=Y[:, mesh_index(model0)] * sc["length"],
+    return RunupResult(t=t, rpm=np.repeat(prpm[:len(ts_)], spp * H)[: len(t)],
+                       te=Y[:, mesh_index(model0)] * sc["length"],
                        force=np.concatenate(fs) * sc["force"], contact=np.concatenate(cs), period_start=start,
                        period_rpm=np.repeat(prpm[:done], H), samples_per_period=spp, teeth=teeth,
                        natural_frequencies=_natural_frequencies(model0, sc["frequency"]), status=status,

@@ -139,12 +139,14 @@ def _runup(args):
         meta = train_meta(train, **r.settings)
         H = r.mesh_periods
         periods = (f"{len(r.period_rpm)} mesh periods" if H == 1 else
-                   f"{len(r.period_rpm) // H} periods of the train ({H} mesh periods each)") + f", {len(r.meshes)} mesh(es)"
+                   f"{len(r.period_rpm) // H} periods of the train ({H} mesh periods each)")
+        periods += f", {len(r.meshes)} mesh(es)"
     _savez(os.path.join(out, "runup.npz"), t=r.t, rpm=r.rpm, te=r.te, force=r.force, contact=r.contact,
            period_start=r.period_start, period_rpm=r.period_rpm, waterfall_rpm=rpm, waterfall_orders=orders,
            waterfall_amplitude=amp, **extra, **meta)
     state = "" if r.success else f" ({r.message})"
-    print(f"gearcore runup: {(pair or train).name}: {r.period_rpm[0]:.0f} -> {r.period_rpm[-1]:.0f} rpm over {args.duration:g} s, "
+    name = (pair if pair is not None else train).name
+    print(f"gearcore runup: {name}: {r.period_rpm[0]:.0f} -> {r.period_rpm[-1]:.0f} rpm over {args.duration:g} s, "
           f"{periods}, TE {r.te.min() * 1e6:.2f} to {r.te.max() * 1e6:.2f} um, force max "
           f"{r.force.max() * 1e-3:.3f} kN{state}; {elapsed:.1f} s; wrote {out}")
     return 0 if r.success else 1
