@@ -174,7 +174,9 @@ class Drive:
             return self.system
         from ..model.drivetrain import Drivetrain
 
-        return Drivetrain.from_system(self.system, self.loaded_contact(points, load), harmonics)
+        train = Drivetrain.from_system(self.system, self.loaded_contact(points, load), harmonics)
+        train.name = f"{self.name} (loaded contact)"  # what the CLI's summaries and outputs name
+        return train
 
     def to_toml(self):
         return to_toml(self.data)
