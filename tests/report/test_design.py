@@ -40,6 +40,9 @@ def test_files_and_title(report):
     assert f"<title>Design report: {drive.name}</title>" in html
     assert "paper" not in md.splitlines()[0].lower() and "agreement" not in md.lower()
     assert "adhesion" not in md.lower()  # neither file has an [adhesion] section
+    # Nor contact sections: no "The mesh as built" (tests/report/test_design_contact.py), no note on it.
+    assert "mesh as built" not in md.lower() and "contact" not in s
+    assert not any(f.startswith("fig_contact") for f in s["figures"])
     assert s["rpm_range"] == [pytest.approx(0.2 * rated), pytest.approx(1.5 * rated)]
     assert s["rated_rpm"] == rated
 

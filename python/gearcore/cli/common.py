@@ -160,7 +160,7 @@ def _start(args):
     if drive.has_contact_sections and args.command not in TRAIN_COMMANDS + ("ste", "harris", "stiffness"):
         # Said, not hidden: these commands run the pair's model, whose TE is the sinusoid.
         print(f"gearcore {args.command}: warning: {args.config}: the contact sections ([mesh_relief], "
-              f"[mesh_errors], [mesh_fault]) enter {', '.join(TRAIN_COMMANDS[1:])} and ste, harris; "
+              f"[mesh_errors], [mesh_fault]) enter {', '.join(TRAIN_COMMANDS[1:])} and ste, harris, report; "
               f"`{args.command}` runs the pair's model with the sinusoidal TE", file=sys.stderr)
     return drive, _out(args.out)
 

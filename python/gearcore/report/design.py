@@ -12,7 +12,7 @@ import time
 from .._core import __version__
 from .._internal.folders import staged_folder
 from .._internal.validate import real
-from . import design_drive, design_kv, design_modes, design_regimes, design_responses
+from . import design_contact, design_drive, design_kv, design_modes, design_regimes, design_responses
 from .document import Report
 
 __all__ = ["DesignSettings", "design_report"]
@@ -39,6 +39,17 @@ class DesignSettings:
     branch_seeds: int
     branch_steps: int
     orders: tuple = (1, 2, 3)
+    # "The mesh as built" (design_contact.py, drives with contact sections): positions a mesh cycle of
+    # the loaded contact, loads of the Harris map, pinion revolutions of the loaded train's response
+    # (transient, recorded) and samples a mesh cycle; its Kv at contact_kv_points speeds (0: not run).
+    contact_points: int = 16
+    harris_loads: int = 6
+    contact_transient: int = 1
+    contact_revolutions: int = 1
+    contact_samples: int = 8
+    contact_kv_points: int = 0
+    contact_kv_transient: int = 10
+    contact_kv_revolutions: int = 2
 
     @classmethod
     def quick(cls):
@@ -48,7 +59,9 @@ class DesignSettings:
     @classmethod
     def full(cls):
         return cls(speed_points=131, kv_points=66, transient=3000, samples=64, lyapunov_periods=500,
-                   response_periods=200, samples_per_period=128, starts=24, branch_seeds=6, branch_steps=400)
+                   response_periods=200, samples_per_period=128, starts=24, branch_seeds=6, branch_steps=400,
+                   contact_points=32, harris_loads=20, contact_transient=20, contact_revolutions=8,
+                   contact_samples=16, contact_kv_points=8)
 
 
 @dataclasses.dataclass
@@ -160,6 +173,8 @@ def design_report(drive, out, *, quick=False, rpm_from=None, rpm_to=None, thread
         run.timed("drive and mesh stiffness", design_drive.section, run)
         run.timed("modes and Campbell diagram", design_modes.section, run)
         run.timed("dynamic factor", design_kv.section, run)
+        if d.has_contact_sections:
+            run.timed("the mesh as built", design_contact.section, run)
         run.timed("speed sweep", design_regimes.sweep_section, run)
         run.timed("continued branch", design_regimes.branch_section, run)
         run.timed("attractors at the rated speed", design_regimes.attractors_section, run)

@@ -46,6 +46,12 @@ def summary(run):
         rows.append(("attractors at the rated speed", ", ".join(
             f"P{a['period']} ({a['fraction']:.0%})" if a["period"] else f"non-periodic ({a['fraction']:.0%})"
             for a in s["attractors"])))
+    c = s.get("contact")
+    if c:
+        rows.append(("peak-to-peak static TE as built, perfect pair (um)",
+                     f"{c['te_peak_to_peak'] * 1e6:.4g}, {c['perfect']['te_peak_to_peak'] * 1e6:.4g}"))
+        rows.append(("loaded contact ratio as built, unloaded", f"{c['contact_ratio']:.4f}, "
+                     f"{c['contact_ratio_unloaded']:.4f}"))
     if s.get("branch"):
         rows.append(("bifurcations on the period-1 branch (rpm)",
                      ", ".join(f"{b['kind']} {b['rpm']:.0f}" for b in s["branch"])))
@@ -53,7 +59,8 @@ def summary(run):
     run.rep.blocks = []
     run.rep.h(2, "Summary")
     run.rep.table(["result", "value"], rows)
-    run.rep.blocks = blocks[:2] + run.rep.blocks + blocks[2:]
+    n = run.results.get("intro_blocks", 2)
+    run.rep.blocks = blocks[:n] + run.rep.blocks + blocks[n:]
 
 
 def intro(run):
@@ -64,6 +71,15 @@ def intro(run):
               f"{'quick (coarse grids, for tests)' if run.quick else 'full'}: {st.speed_points} speeds, transient "
               f"{st.transient} mesh periods, {st.samples} Poincare samples, Lyapunov exponent over "
               f"{st.lyapunov_periods} periods. All values in SI (um, N, Hz, rpm).")
+    if run.drive.has_contact_sections:
+        # Said in the report, where the numbers are read: which sections use the file's teeth as built.
+        run.rep.p("The drive file has contact sections ([mesh_relief], [mesh_errors], [mesh_fault]): the section "
+                  "'The mesh as built' computes their loaded tooth contact and runs the mesh that takes its "
+                  "stiffness and transmission error from it. The other sections (mesh stiffness and static TE, "
+                  "modes and Campbell diagram, Kv, speed sweep, continued branch, attractors, responses) run the "
+                  "pair's model as before: the perfect pair's mesh stiffness and the sinusoidal TE of [mesh] "
+                  "te_amplitude, without the reliefs, errors and faults.")
+    run.results["intro_blocks"] = len(run.rep.blocks)  # the summary goes in after them
 
 
 def section(run):
@@ -115,8 +131,10 @@ def section(run):
     else:
         k = s.mesh_stiffness
         rep.p(f"The file uses the paper's fitted waveform: mean {k.mean:.4g} N/m, max {k.max:.4g}, min {k.min:.4g} N/m.")
+    built = ("here: the section The mesh as built computes the static TE of the teeth as built"
+             if d.has_contact_sections else "yet")
     rep.p(f"Static transmission error: e(t) = e_a cos(w_mesh t) with e_a = {s.te_amplitude * 1e6:.2f} um, the "
-          f"amplitude given in the file ([mesh] te_amplitude; not computed from the tooth geometry yet). That is "
+          f"amplitude given in the file ([mesh] te_amplitude; not computed from the tooth geometry {built}). That is "
           f"{s.te_amplitude / static if static > 0 else float('inf'):.2f} times the static deflection and "
           f"{s.te_amplitude / s.backlash:.2f} times the half backlash.")
     if s.adhesion is not None:
