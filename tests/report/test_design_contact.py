@@ -37,12 +37,12 @@ def report(tmp_path_factory):
     path = folder / "relief.toml"
     path.write_text(gearcore.presets.paper_file().read_text() + EXTRA)
     out = folder / "out"
-    err = io.StringIO()
-    with contextlib.redirect_stderr(err):
+    err, said = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(said):
         assert main(["report", str(path), "--quick", "--out", str(out)]) == 0
     with open(out / "summary.json") as f:
         summary = json.load(f)
-    return load_drive(path), out, summary, (out / "report.md").read_text(), err.getvalue()
+    return load_drive(path), out, summary, (out / "report.md").read_text(), err.getvalue() + said.getvalue()
 
 
 def _opts(drive):
@@ -54,9 +54,9 @@ def _opts(drive):
 
 
 def test_section_figures_and_no_warning(report):
-    drive, out, s, md, err = report
+    drive, out, s, md, said = report
     assert "## The mesh as built" in md and "### Harris map" in md
-    assert "warning" not in err.lower()
+    assert "warning" not in said.lower() and "gearcore report: " in said   # stderr and stdout
     for name in FIGURES:
         assert name in s["figures"] and (out / name).stat().st_size > 1000
     assert (out / "data" / "contact.npz").stat().st_size > 0
@@ -86,7 +86,9 @@ def test_static_numbers_are_the_apis(report):
     assert c.peak_to_peak > 2 * perfect.peak_to_peak
     assert c.contact_ratio < perfect.contact_ratio and perfect.contact_ratio > drive.pair.contact_ratio
     assert c.stiffness.mean() < perfect.stiffness.mean()
-    # The summary table at the top carries both.
+    # The command's line and the summary table at the top carry both.
+    assert (f"mesh as built: static TE p-p {c.peak_to_peak * 1e6:.4g} um, loaded contact ratio "
+            f"{c.contact_ratio:.4f}") in report[4]
     assert f"| peak-to-peak static TE as built, perfect pair (um) | {c.peak_to_peak * 1e6:.4g}, " in md
 
 

@@ -75,6 +75,10 @@ def _report(args):
     f = ", ".join(f"{x:.4g}" for x in s["modes"]["frequencies"])
     kv = s["dynamic_factor"]
     peak = f"Kv peak {kv['peak_kv']:.3g} at {kv['peak_rpm']:.0f} rpm" if "peak_kv" in kv else "no Kv"
+    c = s.get("contact")
+    if c:  # the drive file's contact sections: the mesh as built
+        peak += (f"; mesh as built: static TE p-p {c['te_peak_to_peak'] * 1e6:.4g} um, loaded contact ratio "
+                 f"{c['contact_ratio']:.4f}")
     print(f"gearcore report: {s['drive']['name']}: modes {f} Hz; {peak}; {len(s['regimes']['intervals'])} regime "
           f"intervals; {len(s['figures'])} figures; {time.perf_counter() - start:.0f} s; report: "
           f"{os.path.join(args.out, 'report.html')}")
