@@ -145,17 +145,11 @@ def test_loaded_kv_in_the_full_sections(tmp_path):
     import dataclasses
 
     from gearcore.report import design_contact
-    from gearcore.report.design import DesignRun
-    from gearcore.report.document import Report
 
-    path = tmp_path / "relief.toml"
-    path.write_text(gearcore.presets.paper_file().read_text() + EXTRA)
-    drive = load_drive(path)
     st = dataclasses.replace(ST, contact_kv_points=2, contact_kv_transient=1, contact_kv_revolutions=1)
-    os.makedirs(tmp_path / "data")
-    run = DesignRun(out=str(tmp_path), drive=drive, source=str(path), rated_rpm=1500.0, rpm_lo=1000.0,
-                    rpm_hi=1500.0, range_reason="test", st=st, quick=True, threads=None,
-                    rep=Report(str(tmp_path), "t"), summary={"contact": {}})
+    run = _run(tmp_path, st)
+    run.summary["contact"] = {}
+    drive = run.drive
     run.results["kv"] = gearcore.dynamic_factor(drive, [1000.0, 1500.0], transient=20, periods=8)
     design_contact._kv(run)
     kv = gearcore.dynamic_factor(drive.dynamics(points=st.contact_points), [1000.0, 1500.0], transient=1, periods=1,
@@ -163,3 +157,30 @@ def test_loaded_kv_in_the_full_sections(tmp_path):
     np.testing.assert_allclose(run.summary["contact"]["kv"]["kv"], kv.kv[:, 0], rtol=1e-12)
     assert all(math.isfinite(v) and v >= 1.0 for v in kv.kv[:, 0])
     assert (tmp_path / "fig_contact_kv.png").stat().st_size > 1000
+
+
+def _run(tmp_path, st):
+    from gearcore.report.design import DesignRun
+    from gearcore.report.document import Report
+
+    path = tmp_path / "relief.toml"
+    path.write_text(gearcore.presets.paper_file().read_text() + EXTRA)
+    os.makedirs(tmp_path / "data")
+    return DesignRun(out=str(tmp_path), drive=load_drive(path), source=str(path), rated_rpm=1500.0, rpm_lo=1000.0,
+                     rpm_hi=1500.0, range_reason="test", st=st, quick=True, threads=None,
+                     rep=Report(str(tmp_path), "t"), summary={})
+
+
+def test_a_long_excitation_period_skips_the_dynamics(tmp_path):
+    """One excitation period (here a revolution, 23 mesh cycles) above contact_max_revolutions: the
+    static part is reported, the dynamics say why they are not run."""
+    import dataclasses
+
+    from gearcore.report import design_contact
+
+    run = _run(tmp_path, dataclasses.replace(ST, contact_max_revolutions=0))
+    design_contact.section(run)
+    md = run.rep.markdown()
+    assert "Not run at this resolution: the excitation period is 23 mesh cycles (1 pinion revolutions)" in md
+    assert "response" not in run.summary["contact"] and "Harris map" in md
+    assert not (tmp_path / "fig_contact_response.png").exists()

@@ -41,7 +41,8 @@ class DesignSettings:
     orders: tuple = (1, 2, 3)
     # "The mesh as built" (design_contact.py, drives with contact sections): positions a mesh cycle of
     # the loaded contact, loads of the Harris map, pinion revolutions of the loaded train's response
-    # (transient, recorded) and samples a mesh cycle; its Kv at contact_kv_points speeds (0: not run).
+    # (transient, recorded) and samples a mesh cycle; its Kv at contact_kv_points speeds (0: not run);
+    # no dynamics where one excitation period is more pinion revolutions than contact_max_revolutions.
     contact_points: int = 16
     harris_loads: int = 6
     contact_transient: int = 1
@@ -50,6 +51,7 @@ class DesignSettings:
     contact_kv_points: int = 0
     contact_kv_transient: int = 10
     contact_kv_revolutions: int = 2
+    contact_max_revolutions: int = 2
 
     @classmethod
     def quick(cls):
@@ -61,7 +63,7 @@ class DesignSettings:
         return cls(speed_points=131, kv_points=66, transient=3000, samples=64, lyapunov_periods=500,
                    response_periods=200, samples_per_period=128, starts=24, branch_seeds=6, branch_steps=400,
                    contact_points=32, harris_loads=20, contact_transient=20, contact_revolutions=8,
-                   contact_samples=16, contact_kv_points=8)
+                   contact_samples=16, contact_kv_points=8, contact_max_revolutions=24)
 
 
 @dataclasses.dataclass

@@ -288,5 +288,15 @@ def section(run):
     if opts.get("pinion_relief") or opts.get("gear_relief"):
         _harris(run, opts)
     _excitation(run, contact)
+    revolutions = contact.cycles / d.pair.pinion.teeth
+    if revolutions > run.st.contact_max_revolutions:
+        # Errors on both gears repeat only over the hunting period (lcm(Z1, Z2) mesh cycles): one
+        # period of the train is that many pinion revolutions, each as costly as 23-odd mesh periods.
+        run.rep.h(3, "Dynamics of the mesh as built")
+        run.rep.p(f"Not run at this resolution: the excitation period is {contact.cycles} mesh cycles "
+                  f"({revolutions:.3g} pinion revolutions), above the {run.st.contact_max_revolutions} "
+                  "revolutions it allows a period of the loaded-contact train (contact_max_revolutions of "
+                  "DesignSettings).")
+        return
     _dynamics(run, contact, perfect)
     _kv(run)
