@@ -254,6 +254,10 @@ class Model {
   void add_forcing(double tau, double* a, int n) const {
     const TrainData& d = *train_;
     const TrainParams& t = d.p;
+    if (!d.rotated.empty()) {
+      add_rotated_forcing(tau, a, n);
+      return;
+    }
     const size_t H = t.forcing.size();
     for (size_t h = 0; h < H; ++h) {
       const TrainHarmonic& f = t.forcing[h];
@@ -267,6 +271,44 @@ class Model {
         const double sn = std::sin(x);
         const double* v = f.sin.data();
         for (int i = 0; i < n; ++i) a[i] += v[i] * sn;
+      }
+    }
+  }
+  // cos and sin of order k from those of the previous order by rotation through Omega tau (a few
+  // roundings per step, at most kRotations steps before a direct evaluation); a gap of more than
+  // four orders is evaluated directly too.
+  void add_rotated_forcing(double tau, double* a, int n) const {
+    const TrainData& d = *train_;
+    const TrainParams& t = d.p;
+    const double x1 = t.Omega * tau;
+    const double c1 = std::cos(x1), s1 = std::sin(x1);
+    double c = 1.0, s = 0.0;
+    int k = 0, steps = TrainData::kRotations;
+    for (int h : d.rotated) {
+      const TrainHarmonic& f = t.forcing[static_cast<size_t>(h)];
+      const int gap = f.order - k;
+      if (gap <= 4 && steps + gap <= TrainData::kRotations) {
+        for (int r = 0; r < gap; ++r) {
+          const double cn = c * c1 - s * s1;
+          s = s * c1 + c * s1;
+          c = cn;
+        }
+        steps += gap;
+      } else {
+        const double x = f.order * t.Omega * tau;
+        c = std::cos(x);
+        s = std::sin(x);
+        steps = 0;
+      }
+      k = f.order;
+      const size_t hs = static_cast<size_t>(h);
+      if (d.has_cos[hs]) {
+        const double* v = f.cos.data();
+        for (int i = 0; i < n; ++i) a[i] += v[i] * c;
+      }
+      if (d.has_sin[hs]) {
+        const double* v = f.sin.data();
+        for (int i = 0; i < n; ++i) a[i] += v[i] * s;
       }
     }
   }

@@ -170,6 +170,12 @@ std::shared_ptr<const TrainData> make_train(const TrainParams& p, std::vector<St
     d->has_cos.push_back(static_cast<char>(c));
     d->has_sin.push_back(static_cast<char>(sn));
   }
+  if (p.forcing.size() >= static_cast<size_t>(TrainData::kMinRotated)) {
+    for (size_t h = 0; h < p.forcing.size(); ++h)
+      if (d->has_cos[h] || d->has_sin[h]) d->rotated.push_back(static_cast<int>(h));
+    std::stable_sort(d->rotated.begin(), d->rotated.end(),
+                     [&p](int a, int b) { return p.forcing[static_cast<size_t>(a)].order < p.forcing[static_cast<size_t>(b)].order; });
+  }
   d->p = p;
   d->stiffness = std::move(stiffness);
   return d;

@@ -69,6 +69,12 @@ struct TrainData {
   std::vector<Gain> gains;        // every mesh's nonzero gains, mesh after mesh
   std::vector<int> gain_first;    // mesh m's are gains[gain_first[m] .. gain_first[m+1])
   std::vector<char> has_cos, has_sin;  // per forcing harmonic
+  // A long series (a loaded TE over a pinion revolution: 8 lines a mesh cycle) takes its cosines and
+  // sines by rotation from order to order, restarted from std::cos/std::sin every kRotations
+  // rotations; its nonzero harmonics in increasing order. Empty below kMinRotated harmonics, whose
+  // terms keep the direct evaluation (and their bits).
+  static constexpr int kMinRotated = 8, kRotations = 16;
+  std::vector<int> rotated;       // indices into p.forcing, orders increasing
   std::vector<int> root_mesh;     // per root function: its mesh (two per mesh with backlash)
   std::vector<double> root_offset;
   double trace = 0.0;
