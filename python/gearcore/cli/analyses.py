@@ -118,6 +118,11 @@ def _attractors(args):
     from ..analysis.attractors import attractors
     from ..plotting.results import plot_census
 
+    train = train_of(args.config)
+    if train is not None:
+        from . import train_analyses
+
+        return train_analyses.attractors(args, train)
     drive, out = _start(args)
     t0 = time.perf_counter()
     r = attractors(drive.system, rpm=args.rpm, starts=args.starts, seed=args.seed, transient=args.transient,
@@ -139,6 +144,11 @@ def _basins(args):
     from ..analysis.basins import basins
     from ..plotting.basins import plot_basins
 
+    train = train_of(args.config)
+    if train is not None:
+        from . import train_analyses
+
+        return train_analyses.basins(args, train)
     drive, out = _start(args)
     t0 = time.perf_counter()
     r = basins(drive.system, rpm=args.rpm, w3=(args.w3[0], args.w3[1], int(args.w3[2])),
@@ -155,6 +165,11 @@ def _regime_map(args):
     from ..analysis.classify import classes_of
     from ..regime_map.api import regime_map
 
+    train = train_of(args.config)
+    if train is not None:
+        from . import train_analyses
+
+        return train_analyses.regime_map(args, train)
     drive, out = _start(args)
     x = (args.x[0], np.linspace(float(args.x[1]), float(args.x[2]), int(float(args.x[3]))))
     y = (args.y[0], np.linspace(float(args.y[1]), float(args.y[2]), int(float(args.y[3]))))

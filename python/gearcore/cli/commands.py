@@ -201,6 +201,11 @@ def _continue(args):
     from ..analysis.continuation import continuation
     from ..plotting.continuation import plot_continuation
 
+    train = train_of(args.config)
+    if train is not None:
+        from . import train_analyses
+
+        return train_analyses.continuation(args, train)
     drive, out = _start(args)
     rpm = None if args.param == "rpm" else args.rpm
     step = None if args.step is None else args.step
@@ -270,6 +275,11 @@ def _kv(args):
 
     from ..analysis.dynamic_factor import dynamic_factor
 
+    train = train_of(args.config)
+    if train is not None:
+        from . import train_analyses
+
+        return train_analyses.kv(args, train)
     drive, out = _start(args)
     if args.points < 2:
         raise ValueError(f"points must be at least 2, got {args.points}")
@@ -312,8 +322,12 @@ def _keys(args):
 
     print(schema_markdown())
     print("\n## Drivetrain files\n\nA file with [[body]] tables is a drivetrain (any train of bodies, shafts, bearings "
-          "and meshes, gearcore.load_drivetrain); `gearcore modes`, `simulate`, `bifurcation` (in rpm), `lyapunov` "
-          "and `floquet` take it, rpm being the speed of the first mesh's first body.\n")
+          "and meshes, gearcore.load_drivetrain); `gearcore modes`, `simulate`, `bifurcation` and `continue` "
+          "(in rpm), `lyapunov`, `floquet`, `kv` (one Kv per mesh), `attractors`, `basins` (over the first mesh's "
+          "deflection and its rate) and `regime-map` (x rpm, y a number of a mesh or a load: mesh<i>.te_amplitude, "
+          "backlash, phase; load<i>.torque, power, harmonic_torque) take it, rpm being the speed of the first "
+          "mesh's first body. All of them but `modes` run a drive file with [mesh_relief], [mesh_errors] or "
+          "[mesh_fault] sections as the one-mesh train of its loaded contact.\n")
     print(drivetrain_schema_markdown())
     return 0
 

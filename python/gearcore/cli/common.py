@@ -19,8 +19,9 @@ else:  # pragma: no cover
 
 __all__ = ["TRAIN_COMMANDS", "check_output_folder", "finite", "refuse_train", "train_of", "whole"]
 
-# The commands that take a drivetrain file (cli/train_commands.py).
-TRAIN_COMMANDS = ("modes", "simulate", "bifurcation", "lyapunov", "floquet")
+# The commands that take a drivetrain file (cli/train_commands.py, cli/train_analyses.py).
+TRAIN_COMMANDS = ("modes", "simulate", "bifurcation", "lyapunov", "floquet", "kv", "continue", "attractors", "basins",
+                  "regime-map")
 
 _STAGED = []  # (temporary, final) paths of the running command's outputs
 

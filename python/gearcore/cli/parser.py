@@ -50,13 +50,24 @@ def _swept_parameter(p, start_help, stop_help):
     p.add_argument("--rpm", type=finite, default=1500.0, help="pinion speed when another parameter is followed")
 
 
+class _Given(argparse.Action):
+    """Stores the option's value and that it was given (``<dest>_given``): a train's orbit shooting
+    takes the propagator unless --method was given (cli/train_analyses.py)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, self.dest, values)
+        setattr(namespace, self.dest + "_given", True)
+
+
 def _method_out_and_run(p, out, func, method=None):
     """The arguments every computing command ends with (the integrator, the output folder, the
     format of its arrays) and its handler, whose warnings print as one line."""
     from ..integrate.options import DEFAULT_METHOD, METHODS
     from ..io.results import FORMATS
 
-    p.add_argument("--method", default=method or DEFAULT_METHOD, choices=METHODS, help=_METHOD_HELP)
+    shoots = p.prog.split()[-1] in ("continue", "attractors", "basins")
+    p.add_argument("--method", default=method or DEFAULT_METHOD, choices=METHODS, action=_Given,
+                   help=_METHOD_HELP + ("; on a train: propagator unless given" if shoots else ""))
     p.add_argument("--out", default=out, help="output folder")
     p.add_argument("--format", default="npz", choices=FORMATS, help=_FORMAT_HELP)
     p.set_defaults(func=one_line_warnings(p.prog.split()[-1], func))
@@ -104,18 +115,21 @@ def _analyses(sub):
     p = sub.add_parser("basins", help="basins of attraction over a grid of initial (w3, w3') at one speed")
     _one_speed(p, "basins")
     p.add_argument("--w3", type=finite, nargs=3, default=(-2.0, 4.0, 41), metavar=("LO", "HI", "N"),
-                   help="initial w3 grid (units of b)")
+                   help="initial w3 grid (units of b); a train: the first mesh's deflection (units of its half "
+                        "backlash)")
     p.add_argument("--dw3", type=finite, nargs=3, default=(-2.0, 2.0, 41), metavar=("LO", "HI", "N"),
-                   help="initial w3' grid (units of b wn)")
+                   help="initial w3' grid (units of b wn); a train: the first mesh's deflection rate (its half "
+                        "backlash x wn)")
     census_args(p)
     _method_out_and_run(p, "out/basins", _basins)
 
     p = sub.add_parser("regime-map", help="map of the attractor's class over two parameters")
     p.add_argument("config", help=_CONFIG_HELP)
     p.add_argument("--x", nargs=4, required=True, metavar=("NAME", "FROM", "TO", "POINTS"),
-                   help="first parameter (rpm, K, a GearSystem field or model coefficient) and its grid")
+                   help="first parameter (rpm, K, a GearSystem field or model coefficient; a train: rpm) and its grid")
     p.add_argument("--y", nargs=4, required=True, metavar=("NAME", "FROM", "TO", "POINTS"),
-                   help="second parameter and its grid")
+                   help="second parameter and its grid (a train: mesh<i>.te_amplitude|backlash|phase or "
+                        "load<i>.torque|power|harmonic_torque, i from 1)")
     p.add_argument("--rpm", type=finite, default=1500.0, help="pinion speed when neither parameter is rpm")
     p.add_argument("--transient", type=whole, default=DEFAULTS["transient"], help="mesh periods discarded per point")
     p.add_argument("--samples", type=whole, default=DEFAULTS["samples"], help="Poincare samples per point")

@@ -52,9 +52,18 @@ def plot_census(result, coord="w3", ax=None):
     >>> len(plot_census(c).axes)
     1
     """
+    from ..model.kinds import mesh_index
+    from ..model.train_model import TrainModel
+
     fig, ax = _axes(ax)
     dim = result.starts.shape[1]
-    i = (["w3", "w3'"] if dim == 2 else ["w1", "w1'", "w2", "w2'", "w3", "w3'"]).index(coord)
+    if isinstance(result.model, TrainModel):
+        # A train's w3 is its first mesh's deflection (units of that mesh's half backlash).
+        if coord != "w3":
+            raise ValueError(f"coord must be 'w3' (the first mesh) for a train's census, got {coord!r}")
+        i = mesh_index(result.model)
+    else:
+        i = (["w3", "w3'"] if dim == 2 else ["w1", "w1'", "w2", "w2'", "w3", "w3'"]).index(coord)
     for k, a in enumerate(result.attractors):
         p = np.asarray(a.poincare)
         kind = f"P{a.period}" if a.period else "not periodic"
