@@ -28,17 +28,19 @@ COMMANDS = [
     ("simulate", ["--rpm", "1500", "--transient", "2", "--periods", "1"], "response.npz"),
     ("bifurcation", ["--param", "rpm", "--from", "1400", "--to", "1500", "--points", "2", "--transient", "1",
                      "--samples", "32", "--lyapunov-periods", "1", "--no-progress"], "bifurcation.npz"),
-    ("continue", ["--param", "rpm", "--from", "1000", "--to", "1050", "--sweep-points", "2", "--transient", "50",
-                  "--max-steps", "3", "--no-progress"], "continuation.npz"),
-    ("kv", ["--from", "1500", "--to", "2000", "--points", "2", "--transient", "20", "--periods", "5",
+    # kv, continue, attractors, basins and regime-map run the loaded-contact train as well, with
+    # their checks in tests/cli/test_train_analyses_cli.py (run there, not again here).
+    ("continue", ["--param", "rpm", "--from", "1000", "--to", "1050", "--max-steps", "1", "--no-progress"],
+     "continuation.npz"),
+    ("kv", ["--from", "1500", "--to", "2000", "--points", "2", "--transient", "1", "--periods", "1",
             "--no-progress"], "dynamic_factor.npz"),
     ("lyapunov", ["--rpm", "1500", "--transient", "2", "--periods", "2"], "lyapunov_result.npz"),
     ("floquet", ["--rpm", "1500", "--transient", "3"], "floquet_result.npz"),
-    ("attractors", ["--rpm", "1500", "--starts", "2", "--transient", "20", "--samples", "32",
+    ("attractors", ["--rpm", "1500", "--starts", "2", "--transient", "2", "--samples", "32",
                     "--lyapunov-periods", "10"], "attractors_result.npz"),
-    ("basins", ["--rpm", "1500", "--w3", "0", "2", "2", "--dw3", "-1", "1", "2", "--transient", "20",
+    ("basins", ["--rpm", "1500", "--w3", "0", "2", "2", "--dw3", "-1", "1", "1", "--transient", "1",
                 "--samples", "32", "--lyapunov-periods", "10"], "basins_result.npz"),
-    ("regime-map", ["--x", "rpm", "1400", "1500", "2", "--y", "K", "2", "2", "1", "--transient", "20",
+    ("regime-map", ["--x", "rpm", "1500", "1500", "1", "--y", "load1.power", "5e5", "7.5e5", "2", "--transient", "1",
                     "--samples", "32", "--lyapunov-periods", "10", "--no-progress"], "regime_map_result.npz"),
     ("modes", [], "modes.md"),
     ("runup", ["--from", "1000", "--to", "1100", "--duration", "0.02"], "runup.npz"),
@@ -75,12 +77,15 @@ def test_every_drive_file_command_is_listed():
 # periods, 368 stiffness pieces) takes 60-80 s a point here: `floquet`, and `bifurcation` (which
 # shoots every point), run only with GEARCORE_SLOW=1, keeping scripts/test.sh short.
 _SLOW = {"bifurcation", "floquet"}
+_ELSEWHERE = {"kv", "continue", "attractors", "basins", "regime-map"}
 
 
 @pytest.mark.parametrize("command,settings,written", COMMANDS, ids=[c[0] for c in COMMANDS])
 def test_command_runs_on_the_file(drive_file, tmp_path, command, settings, written):
     if command in _SLOW and not os.environ.get("GEARCORE_SLOW"):
         pytest.skip("a minute or more a point on the loaded-contact train: GEARCORE_SLOW=1 runs it")
+    if command in _ELSEWHERE and not os.environ.get("GEARCORE_SLOW"):
+        pytest.skip("run on this file, with checks, in tests/cli/test_train_analyses_cli.py")
     out = tmp_path / command
     assert main([command, str(drive_file), *settings, "--out", str(out)]) == 0
     files = sorted(f.name for f in out.iterdir() if f.is_file() and f.stat().st_size > 0)

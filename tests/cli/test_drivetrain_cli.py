@@ -1,6 +1,7 @@
 # The command line on drivetrain files ([[body]] tables): modes with the Campbell diagram, simulate,
-# bifurcation, lyapunov and floquet give what the library gives on the same train; every other
-# command, the options only the one-pair model has, and bad files are refused: exit 2, one line.
+# bifurcation, lyapunov and floquet give what the library gives on the same train (kv, continue,
+# attractors, basins and regime-map: tests/cli/test_train_analyses_cli.py); every other command, the
+# options only the one-pair model has, and bad files are refused: exit 2, one line.
 import numpy as np
 import pytest
 
@@ -80,9 +81,9 @@ def test_bifurcation_lyapunov_floquet_on_the_train(train_file, tmp_path):
 
 @pytest.mark.parametrize("argv, says", [
     (["bifurcation", "{f}", "--param", "K", "--from", "1", "--to", "2"], "--param K: a drivetrain file is swept in rpm"),
-    (["kv", "{f}", "--from", "800", "--to", "900"], "`gearcore kv` takes a one-pair drive file"),
-    (["continue", "{f}", "--param", "rpm", "--from", "800", "--to", "900"], "`gearcore continue` takes"),
-    (["attractors", "{f}", "--rpm", "900"], "`gearcore attractors` takes"),
+    (["continue", "{f}", "--param", "K", "--from", "1", "--to", "2"], "--param K: a drivetrain file is followed in rpm"),
+    (["regime-map", "{f}", "--x", "rpm", "800", "900", "2", "--y", "K", "1", "2", "2"],
+     "--y K: a drivetrain file is mapped over mesh<i>"),
     (["report", "{f}"], "`gearcore report` takes"),
     (["stiffness", "{f}"], "`gearcore stiffness` takes"),
 ])

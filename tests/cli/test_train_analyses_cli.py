@@ -5,12 +5,15 @@
 # points as fixed points of the period map, the SI arrays from train.scales, and the one-line refusals.
 import os
 
+import matplotlib
 import numpy as np
 import pytest
 
 import gearcore
 from gearcore.cli import main
 from gearcore.config import load_drive
+
+matplotlib.use("Agg")
 
 TORSIONAL = """# pinion | compound gear | gear, rotations only: two mesh coordinates (state dimension 4)
 [drivetrain]
@@ -138,7 +141,13 @@ def test_continue_follows_the_trains_orbit_in_rpm(files, tmp_path, capsys):
                 "--sweep-points", 2, "--transient", 50, "--no-progress"], tmp_path / "c", capsys)
     _branch_points_are_periodic(out, _train(files["torsional"]))
     assert (out / "continuation_phase0.png").stat().st_size > 0
-    assert gearcore.load(out / "continuation_result.npz").values.size == np.load(out / "continuation.npz")["values"].size
+    # The phase-0 figure draws the first mesh's deflection (state 0), not the last coordinate pair's.
+    from gearcore.plotting.continuation import plot_continuation
+
+    r = gearcore.load(out / "continuation_result.npz")
+    assert r.settings["mesh_index"] == 0 and r.values.size == np.load(out / "continuation.npz")["values"].size
+    line = next(ln for ln in plot_continuation(r, coord="w3").axes[0].lines if len(ln.get_xdata()) > 1)
+    np.testing.assert_array_equal(line.get_ydata(), r.states[:len(line.get_ydata()), 0])
 
 
 @slow
@@ -166,6 +175,12 @@ def _census(f, out, capsys, **kw):
     np.testing.assert_allclose(si["lyapunov_per_s"], [a.lyapunov * sc["frequency"] for a in ref.attractors],
                                rtol=1e-14)
     assert (out / "attractors.png").stat().st_size > 0
+    # The census figure of a train: each attractor's Poincare points of the first mesh and its rate.
+    from gearcore.plotting.results import plot_census
+
+    for ln, a in zip(plot_census(ref).axes[0].lines, ref.attractors):
+        np.testing.assert_array_equal(ln.get_xdata(), a.poincare[:, 0])
+        np.testing.assert_array_equal(ln.get_ydata(), a.poincare[:, 1])
     return ref
 
 
@@ -206,15 +221,18 @@ def test_basins_span_the_first_mesh_deflection_and_rate(files, tmp_path, capsys,
 
 def test_regime_map_rows_are_sweeps_of_the_varied_train(files, tmp_path, capsys):
     f = files["torsional"]
-    out = _run(["regime-map", f, "--x", "rpm", 1400, 1600, 2, "--y", "mesh1.te_amplitude", 4e-6, 8e-6, 2,
+    out = _run(["regime-map", f, "--x", "rpm", 1400, 2000, 2, "--y", "mesh1.te_amplitude", 4e-6, 4e-5, 2,
                 "--transient", 50, "--samples", 32, "--lyapunov-periods", 10, "--method", "dop853", "--no-progress",
                 "--threads", 1], tmp_path / "r", capsys)
     r = gearcore.load(out / "regime_map_result.npz")
     t = _train(f)
-    for j, y in enumerate([4e-6, 8e-6]):
-        b = gearcore.bifurcation(t.varied("mesh1.te_amplitude", y), "rpm", [1400.0, 1600.0], transient=50,
+    # At 40 um of TE the first mesh separates at 2000 rpm (not periodic, regime 2): the rows differ.
+    assert (np.asarray(r.period[0]) != np.asarray(r.period[1])).any()
+    for j, y in enumerate([4e-6, 4e-5]):
+        b = gearcore.bifurcation(t.varied("mesh1.te_amplitude", y), "rpm", [1400.0, 2000.0], transient=50,
                                  samples=32, method="dop853")
         np.testing.assert_array_equal(r.period[j], b.period)
+        np.testing.assert_array_equal(r.regime[j], b.regime)
     si = np.load(out / "regime_map_si.npz")
     np.testing.assert_allclose(si["lyapunov_per_s"], np.asarray(r.lyapunov) * t.scales()["frequency"], rtol=1e-14)
     assert str(si["y_unit"]) == "m"

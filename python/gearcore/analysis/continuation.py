@@ -18,6 +18,7 @@ from .continuation_result import SPECIAL_KINDS, ContinuationResult, SpecialPoint
 from .continuation_steps import _run
 from ..integrate.errors import diverged_as_solver_error, solver_error
 from ..integrate.options import METHODS
+from ..model.kinds import mesh_index
 from .sweep import model_builder as _model_builder
 
 __all__ = ["ContinuationResult", "SpecialPoint", "continuation", "SPECIAL_KINDS"]
@@ -167,7 +168,7 @@ def continuation(model_or_system, param, start, stop, *, n=1, y0=None, rpm=None,
                     samples_per_period=samples_per_period, extrema=bool(extrema),
                     imag_tol=imag_tol, dp_rel=dp_rel, param_scale=param_scale,
                     max_amplitude=max_amplitude, method=method, rtol=rtol, atol=atol,
-                    bound=bound)
+                    bound=bound, mesh_index=mesh_index(first))   # where w3 (a train: its first mesh) sits
     ctx = dict(run=_run, build=build, scale=param_scale, span=span, origin=start,
                direction=1.0 if stop > start else -1.0,
                integ=dict(rtol=rtol, atol=atol, method=method, bound=bound),

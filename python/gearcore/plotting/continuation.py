@@ -22,8 +22,14 @@ def _curve(result, coord):
         return [result.amplitude]
     if coord in ("w3_max", "w3_min"):
         return [getattr(result, coord)]
-    i = result.states.shape[1] - 2 + (coord == "w3'")
+    i = _w3_index(result, result.states.shape[1]) + (coord == "w3'")
     return [result.states[:, i]]
+
+
+def _w3_index(result, dim):
+    """Where w3 sits in a branch state: recorded by the continuation (a train's first mesh
+    deflection), else the pair's last coordinate pair."""
+    return int(result.settings.get("mesh_index", dim - 2))
 
 
 def _special_y(result, s, coord):
@@ -31,7 +37,7 @@ def _special_y(result, s, coord):
     # Interpolate between the neighbouring branch points by parameter (state of the point itself
     # for the phase-0 coordinates).
     if coord in ("w3", "w3'"):
-        return [s.state[s.state.size - 2 + (coord == "w3'")]]
+        return [s.state[_w3_index(result, s.state.size) + (coord == "w3'")]]
     ys = []
     for y in _curve(result, coord):
         a, b = result.values[i - 1], result.values[i]
