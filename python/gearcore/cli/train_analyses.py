@@ -139,7 +139,7 @@ def continuation(args, train):
            **_meta(train, param="rpm", continuation=r.settings))
     # SI: the first mesh's deflection (its half backlash b) over the orbit and at phase 0.
     b, v, _ = _mesh_si(train, args.start_value)
-    i = 2 * train.model(float(r.values[0])).meshes[0]["coordinate"]
+    i = r.settings["mesh_index"]
     _savez(os.path.join(out, "continuation_si.npz"), rpm=r.values, first_mesh_min_um=r.w3_min * b * 1e6,
            first_mesh_max_um=r.w3_max * b * 1e6, first_mesh_phase0_um=r.states[:, i] * b * 1e6,
            first_mesh_rate_phase0_m_per_s=r.states[:, i + 1] * v)
