@@ -33,6 +33,14 @@ void Flow::set_model(const Model& model, int ntangent) {
   sys_.bind(&model, ntangent);
   y_.assign(static_cast<size_t>(sys_.size()), 0.0);
   integ_->bind(&sys_);
+  // A piece of the stiffness schedule (its jumps are stops already), a mesh period, or the period of
+  // the highest forcing line, whichever is shortest.
+  int hmax = std::max(1, model.n_pieces());
+  if (const TrainData* t = model.train()) {
+    for (const TrainMesh& me : t->p.meshes) hmax = std::max(hmax, me.harmonic);
+    for (const TrainHarmonic& h : t->p.forcing) hmax = std::max(hmax, h.order);
+  }
+  chunk_ = model.period() / hmax;
   if (options_.method == Method::propagator) {
     // One table per parameter set: a sweep or a Newton shooting calls set_model again and again.
     if (refused_ && same_model(*refused_, model)) {
@@ -230,12 +238,17 @@ void Flow::run_to(double t_end, const double* times, int ntimes, SampleSink* sin
     const bool at_boundary = tb <= t_end;
     const double t_stop = at_boundary ? tb : t_end;
     while (t_stop - t_ > tiny(t_stop)) {
-      const double t_out = (si < ntimes && times[si] < t_stop - tiny(t_stop)) ? times[si] : t_stop;
+      double t_out = (si < ntimes && times[si] < t_stop - tiny(t_stop)) ? times[si] : t_stop;
+      const bool chunked = t_out - t_ > chunk_ && t_ + chunk_ < t_stop - tiny(t_stop);
+      if (chunked) t_out = t_ + chunk_;
+      if (interrupt_ && interrupt_->poll()) throw Interrupted();
       const Advance a = integ_->advance(t_out, t_stop);
       std::copy(integ_->y(), integ_->y() + N, y_.begin());
       t_ = a.t;
       check_bound();
-      if (a.kind == Advance::output) {
+      if (a.kind == Advance::output && chunked) {
+        continue;  // a poll point, not a sample
+      } else if (a.kind == Advance::output) {
         if (sink) {
           sys_.kbars(t_, kb);
           sink->sample(times[si], y_.data(), sys_.mode, kb);

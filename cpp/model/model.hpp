@@ -254,7 +254,7 @@ class Model {
   void add_forcing(double tau, double* a, int n) const {
     const TrainData& d = *train_;
     const TrainParams& t = d.p;
-    if (!d.rotated.empty()) {
+    if (!d.rotated_order.empty()) {
       add_rotated_forcing(tau, a, n);
       return;
     }
@@ -279,14 +279,16 @@ class Model {
   // four orders is evaluated directly too.
   void add_rotated_forcing(double tau, double* a, int n) const {
     const TrainData& d = *train_;
-    const TrainParams& t = d.p;
-    const double x1 = t.Omega * tau;
+    const double W = d.p.Omega;
+    const double x1 = W * tau;
     const double c1 = std::cos(x1), s1 = std::sin(x1);
     double c = 1.0, s = 0.0;
     int k = 0, steps = TrainData::kRotations;
-    for (int h : d.rotated) {
-      const TrainHarmonic& f = t.forcing[static_cast<size_t>(h)];
-      const int gap = f.order - k;
+    const int* order = d.rotated_order.data();
+    const double* v = d.rotated_coef.data();
+    const size_t H = d.rotated_order.size();
+    for (size_t h = 0; h < H; ++h, v += 2 * n) {
+      const int gap = order[h] - k;
       if (gap <= 4 && steps + gap <= TrainData::kRotations) {
         for (int r = 0; r < gap; ++r) {
           const double cn = c * c1 - s * s1;
@@ -295,21 +297,13 @@ class Model {
         }
         steps += gap;
       } else {
-        const double x = f.order * t.Omega * tau;
+        const double x = order[h] * W * tau;
         c = std::cos(x);
         s = std::sin(x);
         steps = 0;
       }
-      k = f.order;
-      const size_t hs = static_cast<size_t>(h);
-      if (d.has_cos[hs]) {
-        const double* v = f.cos.data();
-        for (int i = 0; i < n; ++i) a[i] += v[i] * c;
-      }
-      if (d.has_sin[hs]) {
-        const double* v = f.sin.data();
-        for (int i = 0; i < n; ++i) a[i] += v[i] * s;
-      }
+      k = order[h];
+      for (int i = 0; i < n; ++i) a[i] += v[i] * c + v[n + i] * s;
     }
   }
   void train_rhs_sparse(double tau, const double* y, double* dy, int mode, const double* kb) const {

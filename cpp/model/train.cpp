@@ -171,10 +171,19 @@ std::shared_ptr<const TrainData> make_train(const TrainParams& p, std::vector<St
     d->has_sin.push_back(static_cast<char>(sn));
   }
   if (p.forcing.size() >= static_cast<size_t>(TrainData::kMinRotated)) {
+    std::vector<int> idx;
     for (size_t h = 0; h < p.forcing.size(); ++h)
-      if (d->has_cos[h] || d->has_sin[h]) d->rotated.push_back(static_cast<int>(h));
-    std::stable_sort(d->rotated.begin(), d->rotated.end(),
+      if (d->has_cos[h] || d->has_sin[h]) idx.push_back(static_cast<int>(h));
+    std::stable_sort(idx.begin(), idx.end(),
                      [&p](int a, int b) { return p.forcing[static_cast<size_t>(a)].order < p.forcing[static_cast<size_t>(b)].order; });
+    // Contiguous, so that a series of thousands of lines (a hunting period) streams through the
+    // cache instead of chasing two heap blocks per line.
+    for (int h : idx) {
+      const TrainHarmonic& f = p.forcing[static_cast<size_t>(h)];
+      d->rotated_order.push_back(f.order);
+      d->rotated_coef.insert(d->rotated_coef.end(), f.cos.begin(), f.cos.end());
+      d->rotated_coef.insert(d->rotated_coef.end(), f.sin.begin(), f.sin.end());
+    }
   }
   d->p = p;
   d->stiffness = std::move(stiffness);

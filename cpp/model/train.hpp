@@ -74,7 +74,8 @@ struct TrainData {
   // rotations; its nonzero harmonics in increasing order. Empty below kMinRotated harmonics, whose
   // terms keep the direct evaluation (and their bits).
   static constexpr int kMinRotated = 8, kRotations = 16;
-  std::vector<int> rotated;       // indices into p.forcing, orders increasing
+  std::vector<int> rotated_order;      // orders increasing
+  std::vector<double> rotated_coef;    // per harmonic, contiguous: its n cos then n sin coefficients
   std::vector<int> root_mesh;     // per root function: its mesh (two per mesh with backlash)
   std::vector<double> root_offset;
   double trace = 0.0;

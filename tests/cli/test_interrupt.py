@@ -76,3 +76,25 @@ def test_a_killed_run_leaves_no_empty_folder(tmp_path):
     p.kill()
     p.wait(timeout=30)
     assert sorted(tmp_path.iterdir()) == []
+
+
+def test_interrupt_inside_one_long_smooth_period(tmp_path):
+    """Errors on both gears: the loaded contact's excitation repeats once per hunting period (2760
+    mesh cycles) and its stiffness is one smooth piece, so a period holds no stop. Ctrl-C is still
+    polled every mesh period (it had been polled at stops only: the run could not be interrupted)."""
+    import gearcore
+
+    drive = tmp_path / "hunting.toml"
+    drive.write_text(gearcore.presets.paper_file().read_text()
+                     + "\n[mesh_errors]\npinion_grade = 6\ngear_grade = 6\nseed = 3\n")
+    out = tmp_path / "results"
+    p = subprocess.Popen([sys.executable, "-m", "gearcore", "simulate", str(drive), "--rpm", "1500", "--transient", "0",
+                          "--periods", "1", "--out", str(out)], env=_env(), stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    _wait_until_working(p, cpu=6.0)   # the contact over 120 pinion revolutions and its train first
+    assert p.poll() is None, p.communicate()
+    p.send_signal(signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 130, stderr
+    assert stderr.strip().startswith("gearcore simulate: interrupted; nothing written"), stderr
+    assert not out.exists()
