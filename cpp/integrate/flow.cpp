@@ -33,9 +33,10 @@ void Flow::set_model(const Model& model, int ntangent) {
   sys_.bind(&model, ntangent);
   y_.assign(static_cast<size_t>(sys_.size()), 0.0);
   integ_->bind(&sys_);
-  // A piece of the stiffness schedule (its jumps are stops already), a mesh period, or the period of
-  // the highest forcing line, whichever is shortest.
-  int hmax = std::max(1, model.n_pieces());
+  // A mesh period, or the period of a train's highest forcing line, whichever is shorter (not a
+  // stiffness piece: CVODE's first step after a restart depends on its first output time, and the
+  // pair's sweeps keep their bits).
+  int hmax = 1;
   if (const TrainData* t = model.train()) {
     for (const TrainMesh& me : t->p.meshes) hmax = std::max(hmax, me.harmonic);
     for (const TrainHarmonic& h : t->p.forcing) hmax = std::max(hmax, h.order);

@@ -96,7 +96,7 @@ class Flow {
   long entries_[3] = {0, 0, 0};
   long stops_ = 0;
   Interrupt* interrupt_ = nullptr;
-  // The longest span one integrator call covers (a piece of the stiffness schedule, or a mesh period):
+  // The longest span one integrator call covers (a mesh period or a forcing line's period):
   // where a period holds no stop (a continuous stiffness over a long common period, a hunting period
   // of thousands of mesh cycles) Ctrl-C is still polled that often. The extra output times do not
   // change the steps.
