@@ -3,8 +3,6 @@
 # error (its loaded contact as a one-mesh train). Each command's arrays against the library on the same
 # train (Kv, the census, the basins' labels, the map's rows as sweeps of the varied train), the branch
 # points as fixed points of the period map, the SI arrays from train.scales, and the one-line refusals.
-import os
-
 import matplotlib
 import numpy as np
 import pytest
@@ -70,10 +68,6 @@ seed = 3
 
 # The loaded-contact train's period is a pinion revolution (23 mesh periods, 368 stiffness pieces):
 # a branch step there takes about 20 s, the census about 10 s; GEARCORE_SLOW=1 runs them.
-slow = pytest.mark.skipif(not os.environ.get("GEARCORE_SLOW"), reason="10-20 s on the loaded-contact train: "
-                          "GEARCORE_SLOW=1 runs it")
-
-
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
     d = tmp_path_factory.mktemp("trains")
@@ -150,7 +144,6 @@ def test_continue_follows_the_trains_orbit_in_rpm(files, tmp_path, capsys):
     np.testing.assert_array_equal(line.get_ydata(), r.states[:len(line.get_ydata()), 0])
 
 
-@slow
 def test_continue_on_the_loaded_contact(files, tmp_path, capsys):
     out = _run(["continue", files["contact"], "--param", "rpm", "--from", 1500, "--to", 1550, "--max-steps", 1,
                 "--no-progress"], tmp_path / "c", capsys)
@@ -189,7 +182,6 @@ def test_attractors_census_is_the_librarys(files, tmp_path, capsys):
     assert len(ref.attractors) >= 1 and ref.diverged == 0.0
 
 
-@slow
 def test_attractors_on_the_loaded_contact(files, tmp_path, capsys):
     _census(files["contact"], tmp_path / "a", capsys, starts=2, transient=2)
 
