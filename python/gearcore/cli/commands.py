@@ -12,7 +12,7 @@ from ..integrate.errors import DIVERGED_FLAG, solver_error
 from ..io.drive_checks import check_load, check_speed
 
 from .common import (_matplotlib, _drive_name, _meta, _out, _save_figure, _savez, _start, _write_text,
-                     check_output_folder, train_of)
+                     check_output_folder, continuation_arrays, train_of)
 
 
 def _warn(text):
@@ -232,13 +232,8 @@ def _continue(args):
         fig.axes[0].set_xlabel(unit)
         _save_figure(fig, os.path.join(out, name))
     sp = r.special
-    _savez(os.path.join(out, "continuation.npz"), values=r.values, states=r.states, stable=r.stable,
-             multipliers=r.multipliers, w3_min=r.w3_min, w3_max=r.w3_max, arclength=r.arclength,
-             special_kind=np.array([s.kind for s in sp], dtype=str),
-             special_value=np.array([s.value for s in sp], dtype=float),
-             special_index=np.array([s.index for s in sp], dtype=int),
-             special_detail=np.array([s.detail for s in sp], dtype=str), reason=r.reason,
-             **_meta(drive, param=args.param, continuation_rpm=rpm, continuation=r.settings))
+    _savez(os.path.join(out, "continuation.npz"), **continuation_arrays(r),
+           **_meta(drive, param=args.param, continuation_rpm=rpm, continuation=r.settings))
     write_result(r, out, "continuation", args.format)
     rows = [f"| {s.kind} | {s.value:.8g} | {s.index} | {np.abs(s.multipliers).max():.6f} | {s.detail} |"
             for s in sp]

@@ -230,3 +230,15 @@ def finite(text):
     if not math.isfinite(v):
         raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
     return v
+
+
+def continuation_arrays(r):
+    """The arrays of continuation.npz (the pair's and a train's handlers write the same set)."""
+    import numpy as np
+
+    sp = r.special
+    return dict(values=r.values, states=r.states, stable=r.stable, multipliers=r.multipliers, w3_min=r.w3_min,
+                w3_max=r.w3_max, arclength=r.arclength, special_kind=np.array([s.kind for s in sp], dtype=str),
+                special_value=np.array([s.value for s in sp], dtype=float),
+                special_index=np.array([s.index for s in sp], dtype=int),
+                special_detail=np.array([s.detail for s in sp], dtype=str), reason=r.reason)

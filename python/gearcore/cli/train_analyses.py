@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from .common import _is_train_file, _matplotlib, _out, _save_figure, _savez, _write_text
+from .common import _is_train_file, _matplotlib, continuation_arrays, _out, _save_figure, _savez, _write_text
 from .train_commands import _meta, write_result
 
 __all__ = ["attractors", "basins", "continuation", "kv", "regime_map"]
@@ -130,12 +130,7 @@ def continuation(args, train):
                               fontsize=10)
         _save_figure(fig, os.path.join(out, name))
     sp = r.special
-    _savez(os.path.join(out, "continuation.npz"), values=r.values, states=r.states, stable=r.stable,
-           multipliers=r.multipliers, w3_min=r.w3_min, w3_max=r.w3_max, arclength=r.arclength,
-           special_kind=np.array([s.kind for s in sp], dtype=str),
-           special_value=np.array([s.value for s in sp], dtype=float),
-           special_index=np.array([s.index for s in sp], dtype=int),
-           special_detail=np.array([s.detail for s in sp], dtype=str), reason=r.reason,
+    _savez(os.path.join(out, "continuation.npz"), **continuation_arrays(r),
            **_meta(train, param="rpm", continuation=r.settings))
     # SI: the first mesh's deflection (its half backlash b) over the orbit and at phase 0.
     b, v, _ = _mesh_si(train, args.start_value)
